@@ -32,6 +32,9 @@ endif
 have_libri = is_variable('libri_dep')
 if have_libri
   render_src += files('src/backend.c', 'src/prim.c')
+  # geometry (geom.h): one file and one table per family of requests
+  render_src += files('src/geom_quadric.c', 'src/geom_patch.c', 'src/geom_subdiv.c',
+                      'src/geom_poly.c', 'src/geom_curves.c', 'src/geom_proc.c')
   render_deps += libri_dep
   # shading with the attributes' shaders once libslvm is there (the headlight before)
   if is_variable('libslvm_dep')

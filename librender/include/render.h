@@ -76,6 +76,8 @@ typedef struct render_display {
   render_param *params; /* owned copies */
 } render_display;
 
+typedef struct render_grid render_grid;
+
 /* Every option the renderer reads, with the spec's defaults from render_options_init. */
 typedef struct render_options {
   int xres, yres;           /* Format: 640 x 480 */
@@ -110,6 +112,13 @@ typedef struct render_options {
   int progress;             /* report RENDER_INFO "NN% done" every 10% of the buckets */
   render_error_fn error;    /* NULL: messages go to stderr */
   void *error_user;
+  /* When set, every shaded grid is also handed to grid_sink (called from the rendering
+     threads, so it must be thread-safe; the grid is valid only during the call); with
+     sink_only the frame then samples, filters and displays nothing.  This is how other
+     front ends (slpreview) reuse the renderer's dicing and shading. */
+  void (*grid_sink)(void *user, const render_grid *g);
+  void *grid_sink_user;
+  int sink_only;
 } render_options;
 
 /* Sets every option to its default. */
@@ -152,7 +161,7 @@ int render_camera_project(const render_camera *cam, const float p[3], float out[
 
 /* A micropolygon grid: nu x nv vertices, row-major (u fastest), already shaded.
    Micropolygon (i, j) joins vertices (i,j) (i+1,j) (i+1,j+1) (i,j+1). */
-typedef struct render_grid {
+struct render_grid {
   int nu, nv;
   const float *P;       /* 3 nu nv: camera space at shutter open */
   const float *P1;      /* NULL, or camera space at shutter close (motion blur) */
@@ -161,7 +170,7 @@ typedef struct render_grid {
   const float *aov[RENDER_MAX_AOV]; /* per declared output variable, or NULL (zero) */
   int matte;            /* Matte: hides what is behind, adds nothing */
   int smooth;           /* ShadingInterpolation "smooth": colours interpolated */
-} render_grid;
+};
 
 typedef struct render_frame render_frame;
 
@@ -201,6 +210,10 @@ typedef struct render_settings {
   float crop[4];
   int stats;           /* print counts and times per frame to stderr */
   int progress;        /* print progress to stderr */
+  /* render_options.grid_sink / grid_sink_user / sink_only for every frame */
+  void (*grid_sink)(void *user, const render_grid *g);
+  void *grid_sink_user;
+  int sink_only;
 } render_settings;
 
 /* Registers the "render" backend with libri (librender also does it when loaded).

@@ -291,6 +291,9 @@ static void on_world_begin(void *self, const ri_call *c)
   if (render_options_copy(&o, &b->opt)) return;
   o.threads = settings.threads;
   o.progress = settings.progress;
+  o.grid_sink = settings.grid_sink;
+  o.grid_sink_user = settings.grid_sink_user;
+  o.sink_only = settings.sink_only;
   if (settings.crop_set) memcpy(o.crop, settings.crop, sizeof o.crop);
   if (settings.output) {
     if (o.ndisplays == 0) {

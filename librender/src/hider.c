@@ -173,6 +173,8 @@ int render_frame_add_grid(render_frame *f, const render_grid *rg)
 {
   if (!f || !rg || rg->nu < 2 || rg->nv < 2 || !rg->P || !rg->Ci) return RENDER_EBADARG;
   if (f->finished) return RENDER_EBADARG;
+  if (f->opt.grid_sink) f->opt.grid_sink(f->opt.grid_sink_user, rg);
+  if (f->opt.sink_only) return RENDER_OK;
   int n = rg->nu * rg->nv;
   grid *g = calloc(1, sizeof *g);
   if (!g) return RENDER_ENOMEM;
@@ -829,6 +831,7 @@ int render_frame_finish(render_frame *f)
 {
   if (!f || f->finished) return RENDER_EBADARG;
   f->finished = 1;
+  if (f->opt.sink_only) return RENDER_OK; /* the grids went to the sink */
   f->pixels = calloc((size_t)f->width * f->height, sizeof(float) * f->nch);
   if (!f->pixels) return RENDER_ENOMEM;
   int rc = bin_grids(f);

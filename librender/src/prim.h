@@ -12,6 +12,16 @@ typedef void (*render_surf_fn)(const void *ctx, float u, float v, float P[3]);
 typedef struct render_shade_grid {
   int nu, nv, n;
   float *P, *N, *Ng, *I, *dPdu, *dPdv, *u, *v, *du, *dv, *s, *t, *Cs, *Os, *Ci, *Oi;
+  /* added for the material contract (shade.h): */
+  float *E;                 /* 3 floats (uniform): the eye, camera-space origin */
+  float time;               /* the shutter time the grid is shaded at */
+  const double (*obj_to_cam)[4]; /* the primitive's object -> camera (for "object" space) */
+  int npv;                  /* primitive variables asked for by render_material_var */
+  const char *const *pv_name;
+  const int *pv_ncomp;
+  float *const *pv_data;    /* SoA ncomp x n each */
+  float *aov[RENDER_MAX_AOV]; /* the frame's output variables (NULL: not wanted) */
+  int sides;                /* Sides: 1 or 2 */
 } render_shade_grid;
 
 /* What dicing needs from the graphics state of one primitive. */
