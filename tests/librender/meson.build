@@ -135,3 +135,10 @@ if is_variable('rendrib') and oiio_dep.found() and oiiotool.found()
       '--', rendrib, '-o', out / 'eyeplane.tif', files('scenes/eyeplane.rib')],
     suite: 'librender', timeout: 60)
 endif
+
+# Sessions working on one part of the renderer keep their tests in their own folder.
+foreach sub : ['shade', 'patch', 'poly', 'texture']
+  if fs.exists(sub / 'meson.build')
+    subdir(sub)
+  endif
+endforeach
