@@ -75,11 +75,11 @@ const char *ri_type_name(ri_type t);
 
 /* ---- Errors ------------------------------------------------------------- */
 
-/* The position of the request being dispatched: file (NULL = none), line
-   (> 0 for ASCII RIB) or byte offset (>= 0 when line <= 0; -1 = unknown).
-   The string must stay valid until the next call; ri_set_position(NULL, 0, -1)
-   clears it. */
-void ri_set_position(const char *file, long line, long offset);
+/* The position of the request being dispatched: file (NULL = none), line and
+   1-based column (line > 0 for ASCII RIB; col <= 0 = unknown) or byte offset
+   (>= 0 when line <= 0; -1 = unknown).  The string must stay valid until the
+   next call; ri_set_position(NULL, 0, 0, -1) clears it. */
+void ri_set_position(const char *file, long line, long col, long offset);
 
 /* Reports an error to the active RiErrorHandler (prefixing the position when
    known), sets RiLastError.  printf-style message. */

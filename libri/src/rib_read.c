@@ -61,7 +61,7 @@ typedef struct reader {
     rib_token tok;
     int have;                    /* tok holds an unconsumed token */
     /* the current request */
-    long req_line;
+    long req_line, req_col;
     uint64_t req_offset;
     int req_binary;
     /* pools */
@@ -154,15 +154,15 @@ static void reset_request(reader *r)
 
 /* ---- errors ------------------------------------------------------------- */
 
-static void set_pos(reader *r, int binary, long line, uint64_t offset)
+static void set_pos(reader *r, int binary, long line, long col, uint64_t offset)
 {
     if (binary)
-        ri_set_position(r->name, 0, (long)offset);
+        ri_set_position(r->name, 0, 0, (long)offset);
     else
-        ri_set_position(r->name, line, -1);
+        ri_set_position(r->name, line, col, -1);
 }
 
-static void report_at(reader *r, int binary, long line, uint64_t offset, RtInt code,
+static void report_at(reader *r, int binary, long line, long col, uint64_t offset, RtInt code,
                       RtInt sev, const char *fmt, ...)
 {
     char msg[512];
@@ -170,7 +170,7 @@ static void report_at(reader *r, int binary, long line, uint64_t offset, RtInt c
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    set_pos(r, binary, line, offset);
+    set_pos(r, binary, line, col, offset);
     ri_error(code, sev, "%s", msg);
     if (sev >= RIE_ERROR && r->first_error == RIE_NOERROR)
         r->first_error = code;
@@ -187,7 +187,7 @@ static void report_tok(reader *r, RtInt code, const char *fmt, const char *arg)
         r->have = 0;
         return;
     }
-    report_at(r, r->tok.binary, r->tok.line, r->tok.offset, code, RIE_ERROR, fmt, arg);
+    report_at(r, r->tok.binary, r->tok.line, r->tok.col, r->tok.offset, code, RIE_ERROR, fmt, arg);
 }
 
 static RtInt lex_code(rib_err e)
@@ -224,14 +224,14 @@ static void report_lex_error(reader *r)
 {
     if (++r->nlexerr > MAX_LEX_ERRORS) {
         if (r->nlexerr == MAX_LEX_ERRORS + 1)
-            report_at(r, r->tok.binary, r->tok.line, r->tok.offset, lex_code(r->tok.err), RIE_ERROR,
+            report_at(r, r->tok.binary, r->tok.line, r->tok.col, r->tok.offset, lex_code(r->tok.err), RIE_ERROR,
                       "RIB: more than %d bad tokens in this stream; no more are reported",
                       MAX_LEX_ERRORS);
         if (r->first_error == RIE_NOERROR)
             r->first_error = lex_code(r->tok.err);
         return;
     }
-    report_at(r, r->tok.binary, r->tok.line, r->tok.offset, lex_code(r->tok.err), RIE_ERROR,
+    report_at(r, r->tok.binary, r->tok.line, r->tok.col, r->tok.offset, lex_code(r->tok.err), RIE_ERROR,
               "RIB %s: %s", lex_name(r->tok.err), r->tok.msg ? r->tok.msg : "bad input");
 }
 
@@ -298,8 +298,7 @@ static void deliver_comments(reader *r)
             a[0].n = a[1].n = 1;
             a[0].s = (RtString)type;
             a[1].s = (RtString)text;
-            ri_set_position(r->name, r->req_binary ? 0 : r->req_line,
-                            r->req_binary ? (long)r->req_offset : -1);
+            set_pos(r, r->req_binary, r->req_line, r->req_col, r->req_offset);
             ri_dispatch(GOBO_REQ_ArchiveRecord, a, 2, 0, NULL);
         }
     }
@@ -521,7 +520,7 @@ static int parse_params(reader *r)
             report_tok(r, RIE_NOMEM, "RIB outofmemory%s", "");
             return 0;
         }
-        long tline = t->line;
+        long tline = t->line, tcol = t->col;
         uint64_t toff = t->offset;
         int tbin = t->binary;
         take(r);
@@ -557,7 +556,7 @@ static int parse_params(reader *r)
             report_tok(r, RIE_SYNTAX, "%s", "");
             return 0;
         } else {
-            report_at(r, tbin, tline, toff, RIE_MISSINGDATA, RIE_ERROR,
+            report_at(r, tbin, tline, tcol, toff, RIE_MISSINGDATA, RIE_ERROR,
                       "RIB badparamlist: parameter \"%s\" has no value", r->cpool + p->tokoff);
             return 0;
         }
@@ -687,7 +686,7 @@ static void call_request(reader *r, ri_req req)
     /* resolve strings */
     size_t need = r->sn;
     if (need > r->sptrcap && !grow((void **)&r->sptr, &r->sptrcap, need, sizeof *r->sptr)) {
-        report_at(r, r->req_binary, r->req_line, r->req_offset, RIE_NOMEM, RIE_ERROR,
+        report_at(r, r->req_binary, r->req_line, r->req_col, r->req_offset, RIE_NOMEM, RIE_ERROR,
                   "RIB outofmemory for %s", ri_requests[req].name);
         return;
     }
@@ -728,7 +727,7 @@ static void call_request(reader *r, ri_req req)
     if (r->impl && r->pn > 64)
         pp = malloc(r->pn * sizeof *pp);
     if (!rp || !pp) {
-        report_at(r, r->req_binary, r->req_line, r->req_offset, RIE_NOMEM, RIE_ERROR,
+        report_at(r, r->req_binary, r->req_line, r->req_col, r->req_offset, RIE_NOMEM, RIE_ERROR,
                   "RIB outofmemory for %s", ri_requests[req].name);
         goto out;
     }
@@ -769,7 +768,7 @@ static void call_request(reader *r, ri_req req)
         else if (r->impl->other)
             r->impl->other(r->self, &c);
     } else {
-        set_pos(r, r->req_binary, r->req_line, r->req_offset);
+        set_pos(r, r->req_binary, r->req_line, r->req_col, r->req_offset);
         RtInt rc = ri_dispatch(req, args, r->nargs, (int)r->pn, rp);
         if (rc != RIE_NOERROR && r->first_error == RIE_NOERROR)
             r->first_error = rc;
@@ -975,11 +974,12 @@ static void read_loop(reader *r)
         }
         deliver_comments(r);
         r->req_line = t->line;
+        r->req_col = t->col;
         r->req_offset = t->offset;
         r->req_binary = t->binary;
         int id = ri_request_find(t->s, (int)t->len);
         if (id < 0 || (ri_requests[id].flags & GOBO_RF_CONLY)) {
-            report_at(r, t->binary, t->line, t->offset, RIE_UNIMPLEMENT, RIE_WARNING,
+            report_at(r, t->binary, t->line, t->col, t->offset, RIE_UNIMPLEMENT, RIE_WARNING,
                       "RIB unregistered: unknown request '%.64s' skipped", t->s);
             take(r);
             skip_request(r);
@@ -991,7 +991,7 @@ static void read_loop(reader *r)
             skip_request(r);
         deliver_comments(r);
         if (r->oom) {
-            report_at(r, r->req_binary, r->req_line, r->req_offset, RIE_NOMEM, RIE_SEVERE,
+            report_at(r, r->req_binary, r->req_line, r->req_col, r->req_offset, RIE_NOMEM, RIE_SEVERE,
                       "RIB outofmemory: reading stopped%s", "");
             break;
         }
@@ -1041,9 +1041,9 @@ static RtInt run(rib_source *src, const char *name, unsigned flags, const ri_bac
     read_loop(r);
     current = r->parent;
     if (current)
-        set_pos(current, current->req_binary, current->req_line, current->req_offset);
+        set_pos(current, current->req_binary, current->req_line, current->req_col, current->req_offset);
     else
-        ri_set_position(NULL, 0, -1);
+        ri_set_position(NULL, 0, 0, -1);
     RtInt rc = r->first_error;
     rib_lex_destroy(r->lx);
     free(r->fpool);

@@ -17,14 +17,15 @@
 /* ---- Positions and errors --------------------------------------------------- */
 
 static const char *pos_file;
-static long pos_line, pos_offset = -1;
+static long pos_line, pos_col, pos_offset = -1;
 
 const char *ri_current_file(void) { return pos_file; }
 
-void ri_set_position(const char *file, long line, long offset)
+void ri_set_position(const char *file, long line, long col, long offset)
 {
   pos_file = file;
   pos_line = line;
+  pos_col = col;
   pos_offset = offset;
 }
 
@@ -32,7 +33,9 @@ void ri_verror(RtInt code, RtInt severity, const char *fmt, va_list ap)
 {
   char msg[1024], full[1200];
   vsnprintf(msg, sizeof msg, fmt, ap);
-  if (pos_file && pos_line > 0)
+  if (pos_file && pos_line > 0 && pos_col > 0)
+    snprintf(full, sizeof full, "%s:%ld:%ld: %s", pos_file, pos_line, pos_col, msg);
+  else if (pos_file && pos_line > 0)
     snprintf(full, sizeof full, "%s:%ld: %s", pos_file, pos_line, msg);
   else if (pos_file && pos_offset >= 0)
     snprintf(full, sizeof full, "%s: byte %ld: %s", pos_file, pos_offset, msg);

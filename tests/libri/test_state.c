@@ -492,14 +492,17 @@ static void test_errors(void **st)
   (void)st;
   rec_reset(0);
   RiBegin("recorder");
-  ri_set_position("scene.rib", 12, -1);
+  ri_set_position("scene.rib", 12, 0, -1);
   RiWorldEnd();
   assert_int_equal(RiLastError, RIE_NESTING);
   assert_true(strncmp(rec_last_msg, "scene.rib:12: ", 14) == 0);
-  ri_set_position("scene.rib", 0, 345);
+  ri_set_position("scene.rib", 12, 7, -1); /* ASCII RIB: line and column */
+  RiWorldEnd();
+  assert_true(strncmp(rec_last_msg, "scene.rib:12:7: ", 16) == 0);
+  ri_set_position("scene.rib", 0, 0, 345);
   RiAttributeEnd();
   assert_non_null(strstr(rec_last_msg, "byte 345"));
-  ri_set_position(NULL, 0, -1);
+  ri_set_position(NULL, 0, 0, -1);
   RiErrorHandler(RiErrorIgnore);
   RiWorldEnd(); /* ignored, but still recorded as the last error */
   assert_int_equal(RiLastError, RIE_NESTING);

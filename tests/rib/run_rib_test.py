@@ -3,6 +3,8 @@
 
 Directives, in '#' comments of the file itself:
   # expect-error: LINE: text       an error reported at LINE whose message holds text
+  # expect-error: LINE:COL: text   the same, and at that column (ASCII positions are
+                                   reported as file:line:col)
   # expect-error: byte N: text     the same at byte offset N (binary RIB)
   # expect-warning: LINE: text     a warning, the same way
 Every diagnostic catrib prints must be expected, and every expectation met.
@@ -25,7 +27,7 @@ def main():
     text = open(rib, 'rb').read().decode('latin-1')
     expects = []
     for kind, pos, what in re.findall(
-            r'#\s*expect-(error|warning):\s*(byte \d+|\d+):\s*([^\n]*)', text):
+            r'#\s*expect-(error|warning):\s*(byte \d+|\d+(?::\d+)?):\s*([^\n]*)', text):
         expects.append([kind, pos, what.strip(), False])
     failures = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -34,7 +36,7 @@ def main():
                              capture_output=True, timeout=60)
         diags = []
         for line in run.stderr.decode('latin-1').splitlines():
-            m = re.match(r'catrib: (warning: )?(.*?)(?::(\d+)|: (byte \d+)): (.*)$', line)
+            m = re.match(r'catrib: (warning: )?(.*?)(?::(\d+(?::\d+)?)|: (byte \d+)): (.*)$', line)
             if not m:
                 failures.append('unparsed diagnostic: ' + line)
                 continue
@@ -43,7 +45,9 @@ def main():
             diags.append([kind, pos, m.group(5), False, line])
         for e in expects:
             for d in diags:
-                if not d[3] and d[0] == e[0] and d[1] == e[1] and e[2] in d[2]:
+                # an expectation without a column matches any column of its line
+                at = d[1] if ':' in e[1] or d[1].startswith('byte') else d[1].split(':')[0]
+                if not d[3] and d[0] == e[0] and at == e[1] and e[2] in d[2]:
                     d[3] = e[3] = True
                     break
         for e in expects:
