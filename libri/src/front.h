@@ -15,6 +15,13 @@
 
 #define GOBO_MAXCOMPS 16 /* RiColorSamples limit */
 
+/* Reference counts of blocks a backend can hold (snapshots, their attribute and
+   transform blocks, shaders) are atomic: a renderer's threads drop their
+   references concurrently while the front end reads them for copy-on-write. */
+#define RI_REF(p) __atomic_add_fetch(&(p)->refs, 1, __ATOMIC_RELAXED)
+#define RI_UNREF(p) __atomic_sub_fetch(&(p)->refs, 1, __ATOMIC_ACQ_REL)
+#define RI_REFS(p) __atomic_load_n(&(p)->refs, __ATOMIC_ACQUIRE)
+
 /* A refcounted shader instance (Surface, LightSource...). */
 typedef struct shader_obj {
   int refs;
@@ -110,6 +117,8 @@ typedef struct block {
   int if_taken;         /* IF: a branch has been taken */
   int if_active;        /* IF: the current branch is the one taken */
   RtInt frame;          /* FRAME: its number ($Frame in conditions) */
+  int procedural;       /* opened by ri_procedural_begin */
+  int in_world_before;  /* procedural: ctx->in_world to restore */
 } block;
 
 /* A retained object: the calls recorded between ObjectBegin/End. */

@@ -177,12 +177,12 @@ shader_obj *shader_create(ri_req req, const char *name, int nparams, const ri_pa
 void shader_ref(shader_obj *s)
 {
   if (s)
-    s->refs++;
+    RI_REF(s);
 }
 
 void shader_unref(shader_obj *s)
 {
-  if (!s || --s->refs > 0)
+  if (!s || RI_UNREF(s) > 0)
     return;
   free((void *)s->pub.name);
   free((void *)s->pub.params);
@@ -289,13 +289,13 @@ ri_attrs *attrs_create_default(void)
 ri_attrs *attrs_ref(ri_attrs *a)
 {
   if (a)
-    a->refs++;
+    RI_REF(a);
   return a;
 }
 
 void attrs_unref(ri_attrs *a)
 {
-  if (!a || --a->refs > 0)
+  if (!a || RI_UNREF(a) > 0)
     return;
   for (int i = 0; i < GOBO_SLOT_COUNT; i++)
     shader_unref(a->shader[i]);
@@ -360,7 +360,7 @@ fail:
 
 ri_attrs *attrs_mut(ri_context *ctx)
 {
-  if (ctx->attrs->refs == 1)
+  if (RI_REFS(ctx->attrs) == 1)
     return ctx->attrs;
   ri_attrs *a = attrs_copy(ctx->attrs);
   if (!a) {
@@ -405,13 +405,13 @@ static ri_xform *xform_copy(const ri_xform *src)
 ri_xform *xform_ref(ri_xform *x)
 {
   if (x)
-    x->refs++;
+    RI_REF(x);
   return x;
 }
 
 void xform_unref(ri_xform *x)
 {
-  if (x && --x->refs == 0) {
+  if (x && RI_UNREF(x) == 0) {
     free(x->keys);
     free(x->times);
     free(x);
@@ -420,7 +420,7 @@ void xform_unref(ri_xform *x)
 
 ri_xform *xform_mut(ri_context *ctx)
 {
-  if (ctx->xform->refs == 1)
+  if (RI_REFS(ctx->xform) == 1)
     return ctx->xform;
   ri_xform *x = xform_copy(ctx->xform);
   if (!x) {
@@ -575,20 +575,20 @@ ri_state *ri_state_current(void)
     ri_state_unref(ctx->snap);
     ctx->snap = s;
   }
-  s->refs++;
+  RI_REF(s);
   return s;
 }
 
 ri_state *ri_state_ref(ri_state *s)
 {
   if (s)
-    s->refs++;
+    RI_REF(s);
   return s;
 }
 
 void ri_state_unref(ri_state *s)
 {
-  if (!s || --s->refs > 0)
+  if (!s || RI_UNREF(s) > 0)
     return;
   attrs_unref(s->attrs);
   xform_unref(s->xform);

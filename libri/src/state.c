@@ -204,10 +204,47 @@ static int in_block(ri_context *ctx, block_kind kind)
   return 0;
 }
 
+/* ---- Deferred procedurals (backend.h) ----------------------------------------- */
+
+int ri_procedural_begin(const ri_state *s)
+{
+  ri_context *ctx = ri_cur;
+  if (!ctx || !s)
+    return RIE_ILLSTATE;
+  if (push_block(ctx, BLK_ATTRIBUTE, 1, 1))
+    return RIE_NOMEM;
+  block *b = top(ctx);
+  b->procedural = 1;
+  b->in_world_before = ctx->in_world;
+  attrs_unref(ctx->attrs);
+  ctx->attrs = attrs_ref(s->attrs);
+  xform_unref(ctx->xform);
+  ctx->xform = xform_ref(s->xform);
+  ctx->in_world = 1;
+  return 0;
+}
+
+void ri_procedural_end(void)
+{
+  ri_context *ctx = ri_cur;
+  int i = ctx ? ctx->depth - 1 : -1;
+  while (i > 0 && !ctx->blocks[i].procedural)
+    i--;
+  if (i <= 0)
+    return; /* no procedural open */
+  if (ctx->depth - 1 > i)
+    ri_error(RIE_NESTING, RIE_WARNING, "procedural left %d block(s) open: closed",
+             ctx->depth - 1 - i);
+  while (ctx->depth - 1 > i)
+    pop_block(ctx, 0);
+  ctx->in_world = top(ctx)->in_world_before;
+  pop_block(ctx, 0);
+}
+
 /* Checks that the innermost block is `want` for an End request. */
 static int expect_top(ri_context *ctx, block_kind want, const char *req)
 {
-  if (ctx->depth > 1 && top(ctx)->kind == want)
+  if (ctx->depth > 1 && top(ctx)->kind == want && !top(ctx)->procedural)
     return 0;
   ri_error(RIE_NESTING, RIE_ERROR, "%s: no matching %sBegin (innermost block: %s)", req,
            block_names[want], block_names[ctx->depth ? top(ctx)->kind : BLK_BEGIN]);
@@ -1806,6 +1843,18 @@ RtInt ri_front_call(ri_req req, ri_arg *args, int nargs, int nraw, const ri_rawp
     goto done;
   }
 
+  if (req == GOBO_REQ_WorldEnd) {
+    /* WorldEnd reaches the backend while the world is still open: a renderer
+       renders then, and needs the world's lights and coordinate systems, and
+       procedurals it expands then make calls inside the world. */
+    int r = expect_top(ctx, BLK_WORLD, "WorldEnd");
+    if (r == 0) {
+      forward(ctx, &c);
+      r = apply(ctx, &c);
+    }
+    err = r > 0 ? r : 0;
+    goto done;
+  }
   {
     int r = apply(ctx, &c);
     if (r == 0) {

@@ -31,6 +31,7 @@ static int rec_errors[128];
 static int rec_nerrors;
 static int rec_last_severity;
 static char rec_last_msg[512];
+static void (*rec_hook)(const ri_call *c); /* runs after each call is recorded */
 
 static void rec_call(void *self, const ri_call *c)
 {
@@ -56,6 +57,8 @@ static void rec_call(void *self, const ri_call *c)
   }
   if (c->info->kind == GOBO_RK_GEOM)
     e->state = ri_state_current();
+  if (rec_hook)
+    rec_hook(c);
 }
 
 static void rec_end(void *self) { (void)self; }
@@ -87,6 +90,7 @@ static inline void rec_reset(unsigned flags)
   rec_nerrors = 0;
   rec_last_msg[0] = 0;
   rec_flags = flags;
+  rec_hook = NULL;
   ri_backend_register("recorder", rec_factory, NULL);
   RiErrorHandler(rec_handler);
 }

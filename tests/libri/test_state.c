@@ -849,6 +849,63 @@ static void test_lenient(void **st)
   RiEnd();
 }
 
+/* A renderer expanding a procedural late, from its WorldEnd call: the world
+   is still open (its coordinate systems are there), the calls of the
+   expansion see the Procedural's state, and what it leaves open is closed. */
+static ri_state *late_state;
+static int late_space_ok, late_sphere_at, late_warnings;
+static void late_hook(const ri_call *c)
+{
+  if (c->req != GOBO_REQ_WorldEnd)
+    return;
+  RtFloat m[16];
+  ri_state *cur = ri_state_current();
+  late_space_ok = ri_state_space(cur, "myspace", m) == 0;
+  ri_state_unref(cur);
+  assert_int_equal(ri_procedural_begin(late_state), 0);
+  late_sphere_at = rec_n;
+  RiSphere(1, -1, 1, 360, RI_NULL);
+  RiAttributeBegin(); /* left open on purpose */
+  RiTranslate(5, 0, 0);
+  int before = rec_nerrors;
+  ri_procedural_end();
+  late_warnings = rec_nerrors - before;
+  RiAttributeEnd(); /* the procedural's block cannot be closed from outside either */
+}
+
+static void test_late_procedural(void **st)
+{
+  (void)st;
+  rec_reset(0);
+  RiBegin("recorder");
+  RiErrorHandler(rec_handler);
+  RiWorldBegin();
+  RiCoordinateSystem("myspace");
+  RiAttributeBegin();
+  RtColor red = {1, 0, 0};
+  RiColor(red);
+  RiTranslate(1, 2, 3);
+  late_state = ri_state_current();
+  RiAttributeEnd();
+  rec_hook = late_hook;
+  RiWorldEnd();
+  rec_hook = NULL;
+  assert_true(late_space_ok);
+  assert_int_equal(rec_log[late_sphere_at].req, GOBO_REQ_Sphere);
+  const ri_state *s = rec_log[late_sphere_at].state;
+  assert_non_null(s);
+  assert_true(ri_state_ctm(s)[12] == 1 && ri_state_ctm(s)[13] == 2 && ri_state_ctm(s)[14] == 3);
+  int nc;
+  assert_true(ri_state_color(s, &nc)[0] == 1 && ri_state_color(s, &nc)[1] == 0);
+  assert_int_equal(late_warnings, 1); /* the block left open */
+  /* after the WorldEnd call the world is closed as usual */
+  RiSphere(1, -1, 1, 360, RI_NULL);
+  assert_int_equal(RiLastError, RIE_NOTPRIMS);
+  ri_state_unref(late_state);
+  RiEnd();
+  rec_reset(0);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -871,6 +928,7 @@ int main(void)
     cmocka_unit_test(test_inline_archives),
     cmocka_unit_test(test_read_archive_file),
     cmocka_unit_test(test_procedural),
+    cmocka_unit_test(test_late_procedural),
     cmocka_unit_test(test_more_errors),
     cmocka_unit_test(test_lenient),
   };

@@ -32,7 +32,8 @@
  * pass through as they came.
  *
  * The state is updated before the call is forwarded (inside a Translate
- * handler the snapshot already has the new CTM).  Archives, conditionals and
+ * handler the snapshot already has the new CTM); WorldEnd is the exception:
+ * it is forwarded while the world is still open (see ri_procedural_begin).  Archives, conditionals and
  * the lenient mode of converters: see the GOBO_BACKEND_* flags below and
  * libri/NOTES-core.md.
  *
@@ -279,6 +280,24 @@ GOBO_RI_API const char *ri_state_geometric_approximation(const ri_state *s, RtFl
    CoordinateSystem names.  Returns 0, or -1 for an unknown name (or outside
    RiBegin/End). */
 GOBO_RI_API int ri_state_space(const ri_state *s, const char *name, RtFloat out[16]);
+
+/* ---- Deferred procedurals -------------------------------------------------- */
+
+/* A renderer that expands Procedural requests late (when their bound reaches a
+   bucket, during its WorldEnd call) brackets the expansion with these: between
+   them the snapshot's attributes and transform are the current ones, inside a
+   fresh attribute block within the world, so the Ri calls a Subdivide function
+   makes, RiReadArchive for DelayedReadArchive and ri_rib_read_fd on a RunProgram
+   pipe all see the state of the Procedural call and reach the backend as usual
+   (re-entrantly: the backend's call entries must allow that).  End requests
+   cannot close the procedural's block; what the procedural leaves open is
+   closed by ri_procedural_end, with a warning.  Nests.  Not thread-safe: one
+   expansion at a time, on the thread that called RiWorldEnd or while it waits.
+   WorldEnd itself is forwarded before the world block closes (the world's
+   lights and coordinate systems are still defined while the backend renders).
+   Returns 0, or RIE_ILLSTATE outside RiBegin/RiEnd. */
+GOBO_RI_API int ri_procedural_begin(const ri_state *s);
+GOBO_RI_API void ri_procedural_end(void);
 
 /* A user attribute value: Attribute "name" "token" [...], or NULL. */
 GOBO_RI_API const ri_param *ri_state_attribute(const ri_state *s, const char *name,
