@@ -38,18 +38,28 @@ struct rib_source {
     int failed;                /* a read error happened */
 };
 
+/* A source with nothing open yet; NULL with errno ENOMEM. */
+static rib_source *source_new(void)
+{
+    rib_source *s = calloc(1, sizeof *s);
+    if (!s) {
+        errno = ENOMEM;
+        return NULL;
+    }
+    s->fd = -1;
+    return s;
+}
+
 rib_source *rib_source_open_file(const char *path)
 {
     int fd = open(path, O_RDONLY);
     if (fd < 0)
         return NULL;
-    rib_source *s = calloc(1, sizeof *s);
+    rib_source *s = source_new();
     if (!s) {
         close(fd);
-        errno = ENOMEM;
         return NULL;
     }
-    s->fd = -1;
     unsigned char magic[2];
     if (pread(fd, magic, 2, 0) == 2 && magic[0] == 0x1F && magic[1] == 0x8B) {
         /* gzip: zlib inflates it */
@@ -76,20 +86,18 @@ rib_source *rib_source_open_fd(int fd, int own_fd)
         close(d);
         return NULL;
     }
-    rib_source *s = calloc(1, sizeof *s);
+    rib_source *s = source_new();
     if (!s) {
         gzclose(gz);
-        errno = ENOMEM;
         return NULL;
     }
-    s->fd = -1;
     s->gz = gz;
     return s;
 }
 
 rib_source *rib_source_open_fd_raw(int fd)
 {
-    rib_source *s = calloc(1, sizeof *s);
+    rib_source *s = source_new();
     if (!s)
         return NULL;
     s->fd = fd;
@@ -102,23 +110,20 @@ rib_source *rib_source_open_pipe(const char *command)
     FILE *p = popen(command, "r");
     if (!p)
         return NULL;
-    rib_source *s = calloc(1, sizeof *s);
+    rib_source *s = source_new();
     if (!s) {
         pclose(p);
-        errno = ENOMEM;
         return NULL;
     }
-    s->fd = -1;
     s->pipe = p;
     return s;
 }
 
 rib_source *rib_source_open_memory(const void *buf, size_t len)
 {
-    rib_source *s = calloc(1, sizeof *s);
+    rib_source *s = source_new();
     if (!s)
         return NULL;
-    s->fd = -1;
     s->mem = buf ? buf : (const unsigned char *)"";
     s->memlen = buf ? len : 0;
     return s;

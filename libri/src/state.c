@@ -1628,27 +1628,18 @@ static int complete_args(const ri_request_info *info, ri_arg *args, int nargs, r
       if (!c->filter)
         c->filter = ri_filter_by_name(args[i].s);
       break;
-    case 'M':
-      if (args[i].n != 16 || !args[i].fv) {
-        ri_error(RIE_CONSISTENCY, RIE_ERROR, "%s: a matrix needs 16 values, not %d", info->name,
-                 args[i].n);
-        return RIE_CONSISTENCY;
-      }
-      break;
+    case 'M': /* fixed-size float arrays: matrix, bound, point */
     case 'B':
-      if (args[i].n != 6 || !args[i].fv) {
-        ri_error(RIE_CONSISTENCY, RIE_ERROR, "%s: a bound needs 6 values, not %d", info->name,
+    case 'p': {
+      int want = shape[i] == 'M' ? 16 : shape[i] == 'B' ? 6 : 3;
+      if (args[i].n != want || !args[i].fv) {
+        ri_error(RIE_CONSISTENCY, RIE_ERROR, "%s: %s needs %d values, not %d", info->name,
+                 shape[i] == 'M' ? "a matrix" : shape[i] == 'B' ? "a bound" : "a point", want,
                  args[i].n);
         return RIE_CONSISTENCY;
       }
       break;
-    case 'p':
-      if (args[i].n != 3 || !args[i].fv) {
-        ri_error(RIE_CONSISTENCY, RIE_ERROR, "%s: a point needs 3 values, not %d", info->name,
-                 args[i].n);
-        return RIE_CONSISTENCY;
-      }
-      break;
+    }
     case 'F':
     case 'I':
     case 'S':
