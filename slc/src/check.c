@@ -203,7 +203,8 @@ int slc_builtin_exists(const slc_builtins *bt, const char *text)
 
 /* Access per shader kind (surface light displacement volume imager
    transformation): '-' none, 'r' read, 'w' read/write, 'i' read inside
-   illuminance only. */
+   illuminance only.  alpha is writable in imagers: RI Spec 3.2's standard
+   `background` imager ends with `alpha = 1`. */
 static const struct { int id; const char *access; } gl_access[] = {
     {SLVM_G_P, "wrwrrw"},   {SLVM_G_N, "wrw--r"},    {SLVM_G_NG, "rrr--r"},
     {SLVM_G_I, "r-rr--"},   {SLVM_G_E, "rrrr-r"},    {SLVM_G_CS, "w-----"},
@@ -213,7 +214,7 @@ static const struct { int id; const char *access; } gl_access[] = {
     {SLVM_G_L, "iw-i--"},   {SLVM_G_CL, "iw-i--"},   {SLVM_G_OL, "iw-i--"},
     {SLVM_G_PS, "-r----"},  {SLVM_G_CI, "w--ww-"},   {SLVM_G_OI, "w--ww-"},
     {SLVM_G_TIME, "rrrrrr"}, {SLVM_G_DTIME, "rrrrrr"}, {SLVM_G_DPDTIME, "r-r---"},
-    {SLVM_G_NCOMPS, "rrrrrr"}, {SLVM_G_ALPHA, "----r-"},
+    {SLVM_G_NCOMPS, "rrrrrr"}, {SLVM_G_ALPHA, "----w-"},
 };
 
 static const char *access_of(int g)
@@ -264,6 +265,8 @@ typedef struct checker {
     int in_illuminance, in_illuminate;
     int fn_scope_mark;    /* first symbol of the current block */
     int in_for_init;      /* checking a for loop's initialisation */
+    int varying_if;       /* enclosing varying if conditions (loops not counted) */
+    int in_for_ctl;       /* checking the init or step of a for loop */
     const char **reported; /* unknown names already reported in this function */
     int nreported;
 } checker;
@@ -500,7 +503,14 @@ static void check_target(checker *k, slc_node *lhs, slc_node *rhs)
     if (!v->varying) {
         if (rhs && rhs->varying && rhs->type != TY_ERROR)
             errorf(k, pos, "cannot assign a varying value to uniform variable '%s'", v->name);
-        else if (k->varying_ctl && v->owner == k->fn)
+        /* A uniform changed in a varying loop (or illuminance) is the same for
+           every point still running it: one value per iteration (a counter,
+           an octave's amplitude: BMRT's filtered_fBm, which PRMan and BMRT
+           compile).  Only a varying if splits the points, and only one
+           around the assignment but not around the declaration; a for
+           loop's own counter is fine even there (glass.sl's loops inside
+           `if (kr > 0.001)`). */
+        else if (k->varying_if > v->vdepth && v->owner == k->fn && !k->in_for_ctl)
             errorf(k, pos, "cannot assign to uniform variable '%s' under a varying condition", v->name);
     }
 }
@@ -1386,6 +1396,7 @@ static void check_stmt(checker *k, slc_node *s)
             }
             /* initialiser first (it cannot see the variable itself) */
             v->owner = k->fn;
+            v->vdepth = k->varying_if;
             if (v->storage == 1)
                 v->varying = 0;
             else
@@ -1400,25 +1411,31 @@ static void check_stmt(checker *k, slc_node *s)
         check_cond(k, s->a, "if");
         int vc = s->a->varying;
         k->varying_ctl += vc;
+        k->varying_if += vc;
         check_stmt(k, s->b);
         check_stmt(k, s->c);
+        k->varying_if -= vc;
         k->varying_ctl -= vc;
         return;
     }
     case N_WHILE:
     case N_FOR: {
         k->in_for_init = 1;
+        k->in_for_ctl = 1;
         if (s->a)
             check_expr(k, s->a, -1);
         k->in_for_init = 0;
+        k->in_for_ctl = 0;
         if (s->b)
             check_cond(k, s->b, s->kind == N_WHILE ? "while" : "for");
         int vc = s->b && s->b->varying;
         k->varying_ctl += vc;
         k->loops++;
         check_stmt(k, s->d);
+        k->in_for_ctl = 1;
         if (s->c)
             check_expr(k, s->c, -1);
+        k->in_for_ctl = 0;
         k->loops--;
         k->varying_ctl -= vc;
         return;
@@ -1597,7 +1614,7 @@ static void check_func(checker *k, slc_func *f)
     if (!f)
         return;
     slc_func *save_fn = k->fn;
-    int save_loops = k->loops, save_vc = k->varying_ctl, save_mark = k->fn_scope_mark;
+    int save_loops = k->loops, save_vc = k->varying_ctl, save_vif = k->varying_if, save_mark = k->fn_scope_mark;
     int save_ill = k->in_illuminance, save_ilt = k->in_illuminate;
     const char **save_rep = k->reported;
     int save_nrep = k->nreported;
@@ -1609,6 +1626,7 @@ static void check_func(checker *k, slc_func *f)
     k->fn = f;
     k->loops = 0;
     k->varying_ctl = 0;
+    k->varying_if = 0;
     k->in_illuminance = 0;
     k->in_illuminate = 0;
     k->reported = NULL;
@@ -1647,6 +1665,7 @@ static void check_func(checker *k, slc_func *f)
     k->fn = save_fn;
     k->loops = save_loops;
     k->varying_ctl = save_vc;
+    k->varying_if = save_vif;
     k->fn_scope_mark = save_mark;
     k->in_illuminance = save_ill;
     k->in_illuminate = save_ilt;

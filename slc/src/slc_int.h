@@ -113,6 +113,7 @@ struct slc_var {
     slc_func *owner;     /* function or shader declaring it */
     int reg;             /* gen: register */
     int assigned, read;  /* uses seen by check */
+    int vdepth;          /* check: varying conditions around its declaration */
     slc_var *outer;      /* extern: the variable it names */
     int uniform_ok;      /* opt.c: never varying, may live in a uniform register */
     int single_assign;   /* opt.c: a function local written only by its initialiser */
