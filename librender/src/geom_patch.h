@@ -1,0 +1,88 @@
+/* geom_patch.h — tensor Bezier pieces shared by the patch, NuPatch and subdivision builders.
+ *
+ * Every surface these files make is cut into tensor-product Bezier patches of any degree
+ * (bilinear and bicubic patches of any basis, one per knot span of a NuPatch, one per
+ * regular face of a subdivision mesh): one evaluation routine and one bound for all of them.
+ * A Bezier patch lies in the convex hull of its control points, and the control points of
+ * any sub-rectangle come from de Casteljau's algorithm, so a bound tightens as the pipeline
+ * splits.  Rational surfaces keep homogeneous control points (x w, y w, z w, w).
+ *
+ * One control point holds `dim` floats: P of every motion key (3 floats each, 4 when
+ * rational), then every vertex-class primitive variable of the geom (ncomp floats each,
+ * multiplied by w when rational), so vertex variables follow exactly the basis of P.
+ */
+#ifndef GOBO_GEOM_PATCH_H
+#define GOBO_GEOM_PATCH_H
+
+#include "geom.h"
+
+#define GEOM_BEZ_MAXORDER 32 /* highest order (degree + 1) of one direction */
+
+typedef struct geom_bez {
+  int du, dv;                /* degrees in u and v */
+  long off;                  /* first float of its (dv+1) rows of (du+1) points */
+  float su0, su1, sv0, sv1;  /* the part of the class's unit square the patch spans */
+} geom_bez;
+
+typedef struct geom_bez_set {
+  int rational;   /* P stored as (x w, y w, z w, w) */
+  int npkeys;     /* motion keys of P */
+  int pstride;    /* floats of P per key: 3 or 4 */
+  int dim;        /* floats per control point */
+  int npv;        /* geom->npv */
+  int *pvoff;     /* npv offsets of vertex variables in a control point, -1 for others */
+  long npatch, patchcap;
+  geom_bez *patch;
+  long ncp, cpcap; /* floats used / allocated in cp */
+  float *cp;
+  void *extra;                     /* the builder's own data, freed with free_extra */
+  void (*free_extra)(void *extra);
+} geom_bez_set;
+
+/* The piece classes: with a convex-hull bound, and without one (some weight w <= 0, where
+   the hull of the projected points says nothing; the pipeline samples the piece). */
+extern const render_patch_class geom_bez_class;
+extern const render_patch_class geom_bez_class_nobound;
+
+/* A set for geom g (its vertex variables give dim); NULL when out of memory. */
+geom_bez_set *geom_bez_set_create(const render_geom *g, int rational);
+void geom_bez_set_free(void *set); /* the geom's free_data; accepts NULL */
+
+/* The per-vertex data of one control mesh, in the layout of a control point: P of every
+   key (pts[k]: 3 floats per vertex; hw: the w's of key k, or NULL for 1), then g's vertex
+   variables.  nvert vertices; returns a malloc'd nvert * set->dim array or NULL. */
+float *geom_bez_vertex_data(const geom_bez_set *set, const render_geom *g, int nvert,
+                            float *const *pts, float *const *hw);
+
+/* Appends one patch of degrees du, dv: its control point (mv, mu) is
+   sum over j < nsv, i < nsu of cv[mv][j] cu[mu][i] vdata[idx[j nsu + i]] (cu is
+   (du+1) x nsu, cv (dv+1) x nsv, row-major); it spans rect (su0 su1 sv0 sv1) of the class
+   square.  Returns its index, or -1 when out of memory. */
+long geom_bez_add(geom_bez_set *set, int du, int dv, const double *cu, int nsu,
+                  const double *cv, int nsv, const float *vdata, const int *idx,
+                  const float rect[4]);
+
+/* 1 when every w of patch i is > 0 (the convex-hull bound holds). */
+int geom_bez_positive(const geom_bez_set *set, long i);
+
+/* Bernstein weights of degree d at t into w[0..d]. */
+void geom_bez_bernstein(int d, double t, double *w);
+
+/* The 4x4 change of basis from a cubic basis matrix (RiBasis: p(t) = [t^3 t^2 t 1] B G)
+   to Bezier control points: bezier = C G. */
+void geom_bez_from_basis(const float basis[16], double c[16]);
+
+/* The builders (geom_patch_mesh.c), listed in geom_patch.c's render_geom_patches. */
+int geom_build_patch(render_build *b, const ri_call *c);
+int geom_build_patch_mesh(render_build *b, const ri_call *c);
+int geom_build_nupatch(render_build *b, const ri_call *c);
+
+/* The Newell teapot (geom_patch_teapot.c): 32 bicubic Bezier patches, z up. */
+#define GEOM_TEAPOT_PATCHES 32
+#define GEOM_TEAPOT_POINTS 306
+extern const int geom_teapot_patch[GEOM_TEAPOT_PATCHES][16]; /* 0-based point indices */
+extern const float geom_teapot_point[GEOM_TEAPOT_POINTS][3];
+/* Geometry "teapot": builds the teapot as pieces (for geom_proc.c's Geometry builder). */
+int render_geom_teapot(render_build *b, const ri_call *c);
+
+#endif
