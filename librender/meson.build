@@ -48,6 +48,14 @@ if have_libri
   endif
 endif
 
+# Textures, environments, shadow maps and Make* (texture.h), through OpenImageIO, and the
+# depth-map display drivers "zfile" and "shadow" built in.
+if oiio_dep.found() and have_libri and is_variable('libslvm_dep')
+  render_src += files('src/texture.c', 'src/texture_oiio.cpp',
+                      '../plugins/display/d_zfile.c', '../plugins/display/d_shadow.cpp')
+  render_args += '-DGOBO_HAVE_TEXTURE'
+endif
+
 librender = library('gobo_render', render_src,
   c_args: render_args,
   cpp_args: render_args,

@@ -42,4 +42,65 @@ int render_textureinfo(render_textures *t, const char *name, const char *data,
    the options' error callback. */
 int render_make(render_textures *t, const ri_call *c);
 
+/* ---- the OpenImageIO adapter (texture_oiio.cpp), private to texture.c ---------------- */
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct render_tsys render_tsys; /* one TextureSystem: thread-safe, cached */
+
+/* How a lookup filters (slvm_texopts made OIIO's). */
+typedef struct render_tex_filter {
+  int first_channel;
+  float sblur, tblur, swidth, twidth, fill;
+  int mode;           /* RENDER_TEXF_* */
+} render_tex_filter;
+enum { RENDER_TEXF_DEFAULT, RENDER_TEXF_BOX, RENDER_TEXF_CLOSEST };
+
+render_tsys *render_tsys_create(void);
+void render_tsys_destroy(render_tsys *ts);
+/* The file's handle (NULL: not a readable image; the reason in err). */
+void *render_tsys_handle(render_tsys *ts, const char *path, char *err, size_t errlen);
+/* Forgets what is cached of path (a Make* rewrote it). */
+void render_tsys_invalidate(render_tsys *ts, const char *path);
+/* Batched lookups (slvm_host shapes); 0, or -1 with the reason in err. */
+int render_tsys_texture(render_tsys *ts, void *h, const render_tex_filter *f, int nchan, int n,
+                        const unsigned char *mask, const float *const st[8], float *out,
+                        char *err, size_t errlen);
+int render_tsys_environment(render_tsys *ts, void *h, const render_tex_filter *f, int nchan,
+                            int n, const unsigned char *mask, const float *const dir[4],
+                            float *out, char *err, size_t errlen);
+/* A file's metadata: "resolution" (int[2]), "channels" (int), "textureformat" (string),
+   "worldtocamera" / "worldtoscreen" (float[16]), "wrapmodes" (string).  kind 'i', 'f'
+   (count floats) or 's' (a string valid for the process); 1 when known. */
+int render_tsys_info(render_tsys *ts, void *h, const char *data, char kind, int count,
+                     void *out);
+
+/* Reads a whole image as floats (the first level), malloc'd, and the matrices it carries
+   ("worldtoscreen" into NP, "worldtocamera" into Nl: *has_mats 1 when both are there);
+   *zchan = the channel named Z or z, else 0.  NULL with the reason in err. */
+float *render_tsys_read(const char *path, int *w, int *h, int *nch, int *zchan, float NP[16],
+                        float Nl[16], int *has_mats, char *err, size_t errlen);
+
+/* Make* through ImageBufAlgo::make_texture. */
+typedef struct render_make_opts {
+  const char *swrap, *twrap; /* "periodic" "black" "clamp" */
+  const char *filter;        /* RenderMan filter name ("gaussian", "box", ...), or NULL */
+  float swidth, twidth;
+  float fov;                 /* cube faces: the field of view of each face, degrees */
+} render_make_opts;
+enum { RENDER_MAKE_TEXTURE, RENDER_MAKE_LATLONG, RENDER_MAKE_CUBE };
+/* in: 1 picture, or 6 (px nx py ny pz nz) for RENDER_MAKE_CUBE.  0, or -1 and err. */
+int render_tsys_make(int kind, const char *const *in, const char *out,
+                     const render_make_opts *o, char *err, size_t errlen);
+/* Writes a shadow map from depths (shadowmap.h). */
+int render_tsys_write_shadow(const char *out, int w, int h, const float *z, const float NP[16],
+                             const float Nl[16], char *err, size_t errlen);
+/* m^-1 (row vectors), 0; -1 when m is singular. */
+int render_tsys_invert(const double m[4][4], double out[4][4]);
+
+#ifdef __cplusplus
+}
+#endif
+
 #endif

@@ -20,3 +20,15 @@ if openexr_dep.found()
     dependencies: [openexr_dep, m_dep],
     install: true, install_dir: display_plugin_dir)}
 endif
+# Depth maps for shadows: "zfile" (Pixar zfile, MakeShadow's input) and "shadow" (the map).
+display_plugins += {'zfile': shared_module('d_zfile', 'd_zfile.c',
+  name_prefix: '',
+  include_directories: [render_inc],
+  install: true, install_dir: display_plugin_dir)}
+if oiio_dep.found()
+  display_plugins += {'shadow': shared_module('d_shadow', 'd_shadow.cpp',
+    name_prefix: '',
+    include_directories: [render_inc],
+    dependencies: [oiio_dep],
+    install: true, install_dir: display_plugin_dir)}
+endif

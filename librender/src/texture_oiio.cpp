@@ -1,0 +1,374 @@
+// texture_oiio.cpp — the OpenImageIO side of texture.c: one TextureSystem (thread-safe,
+// tile-cached, MIP-mapped lookups), image reading and make_texture.  A thin adapter: C in,
+// C out; texture.c decides names, errors and shadow filtering.
+extern "C" {
+#include "texture.h"
+}
+#include "shadowmap.h"
+
+#include <OpenImageIO/Imath.h>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/texture.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <sstream>
+#include <string>
+
+using OIIO::TextureOpt;
+using OIIO::TypeDesc;
+using OIIO::ustring;
+
+struct render_tsys {
+  OIIO::TextureSystem *ts;
+};
+
+namespace {
+
+void set_err(char *err, size_t len, const std::string &msg)
+{
+  if (!err || !len) return;
+  std::string m = msg;
+  while (!m.empty() && (m.back() == '\n' || m.back() == ' ')) m.pop_back();
+  std::snprintf(err, len, "%s", m.empty() ? "unknown OpenImageIO error" : m.c_str());
+}
+
+TextureOpt make_opt(const render_tex_filter *f)
+{
+  TextureOpt o;
+  o.firstchannel = f->first_channel;
+  o.sblur = f->sblur, o.tblur = f->tblur;
+  o.swidth = f->swidth, o.twidth = f->twidth;
+  o.fill = f->fill;
+  switch (f->mode) {
+  case RENDER_TEXF_BOX:
+    o.mipmode = TextureOpt::MipModeTrilinear, o.interpmode = TextureOpt::InterpBilinear;
+    break;
+  case RENDER_TEXF_CLOSEST:
+    o.mipmode = TextureOpt::MipModeOneLevel, o.interpmode = TextureOpt::InterpClosest;
+    break;
+  default: break;  // anisotropic, bicubic when magnifying: OIIO's best
+  }
+  return o;
+}
+
+bool active(const unsigned char *mask, int i) { return !mask || mask[i]; }
+
+}  // namespace
+
+extern "C" {
+
+render_tsys *render_tsys_create(void)
+{
+  render_tsys *t = new (std::nothrow) render_tsys;
+  if (!t) return nullptr;
+  // Our own system (not the process-wide one): its cache lives from RiBegin to RiEnd.
+  t->ts = OIIO::TextureSystem::create(false);
+  if (!t->ts) {
+    delete t;
+    return nullptr;
+  }
+  // Plain images work too (MIP levels made in memory); RenderMan's lat-long layout (+z up).
+  t->ts->attribute("automip", 1);
+  t->ts->attribute("autotile", 64);
+  t->ts->attribute("latlong_up", "z");
+  return t;
+}
+
+void render_tsys_destroy(render_tsys *t)
+{
+  if (!t) return;
+  OIIO::TextureSystem::destroy(t->ts);
+  delete t;
+}
+
+void *render_tsys_handle(render_tsys *t, const char *path, char *err, size_t errlen)
+{
+  OIIO::TextureSystem::TextureHandle *h = t->ts->get_texture_handle(ustring(path));
+  if (!h || !t->ts->good(h)) {
+    set_err(err, errlen, t->ts->geterror());
+    return nullptr;
+  }
+  return h;
+}
+
+void render_tsys_invalidate(render_tsys *t, const char *path)
+{
+  t->ts->invalidate(ustring(path), true);
+}
+
+int render_tsys_texture(render_tsys *t, void *h, const render_tex_filter *f, int nchan, int n,
+                        const unsigned char *mask, const float *const st[8], float *out,
+                        char *err, size_t errlen)
+{
+  auto *th = static_cast<OIIO::TextureSystem::TextureHandle *>(h);
+  auto *pt = t->ts->get_perthread_info();
+  TextureOpt o = make_opt(f);
+  float res[64];
+  if (nchan > 64) nchan = 64;
+  int rc = 0;
+  for (int i = 0; i < n; i++) {
+    if (!active(mask, i)) continue;
+    // The quadrilateral (s0 t0)...(s3 t3) -> its centre and the derivatives along its two
+    // sides (corner 1 is the u neighbour, corner 3 the v neighbour of corner 0).
+    float s0 = st[0][i], t0 = st[1][i], s1 = st[2][i], t1 = st[3][i];
+    float s2 = st[4][i], t2 = st[5][i], s3 = st[6][i], t3 = st[7][i];
+    float s = 0.25f * (s0 + s1 + s2 + s3), tt = 0.25f * (t0 + t1 + t2 + t3);
+    float dsdx = 0.5f * ((s1 - s0) + (s2 - s3)), dtdx = 0.5f * ((t1 - t0) + (t2 - t3));
+    float dsdy = 0.5f * ((s3 - s0) + (s2 - s1)), dtdy = 0.5f * ((t3 - t0) + (t2 - t1));
+    bool ok = rc == 0 &&
+              t->ts->texture(th, pt, o, s, tt, dsdx, dtdx, dsdy, dtdy, nchan, res);
+    if (!ok && rc == 0) {
+      set_err(err, errlen, t->ts->geterror());
+      rc = -1;
+    }
+    for (int c = 0; c < nchan; c++) out[(size_t)c * n + i] = ok ? res[c] : f->fill;
+  }
+  return rc;
+}
+
+int render_tsys_environment(render_tsys *t, void *h, const render_tex_filter *f, int nchan,
+                            int n, const unsigned char *mask, const float *const dir[4],
+                            float *out, char *err, size_t errlen)
+{
+  auto *th = static_cast<OIIO::TextureSystem::TextureHandle *>(h);
+  auto *pt = t->ts->get_perthread_info();
+  TextureOpt o = make_opt(f);
+  float res[64];
+  if (nchan > 64) nchan = 64;
+  int rc = 0;
+  for (int i = 0; i < n; i++) {
+    if (!active(mask, i)) continue;
+    Imath::V3f d[4];
+    for (int k = 0; k < 4; k++)
+      d[k] = Imath::V3f(dir[k][i], dir[k][(size_t)n + i], dir[k][2 * (size_t)n + i]);
+    Imath::V3f R = 0.25f * (d[0] + d[1] + d[2] + d[3]);
+    Imath::V3f dRdx = 0.5f * ((d[1] - d[0]) + (d[2] - d[3]));
+    Imath::V3f dRdy = 0.5f * ((d[3] - d[0]) + (d[2] - d[1]));
+    bool ok = rc == 0 && R.length2() > 0 &&
+              t->ts->environment(th, pt, o, R, dRdx, dRdy, nchan, res);
+    if (!ok && rc == 0 && R.length2() > 0) {
+      set_err(err, errlen, t->ts->geterror());
+      rc = -1;
+    }
+    for (int c = 0; c < nchan; c++) out[(size_t)c * n + i] = ok ? res[c] : f->fill;
+  }
+  return rc;
+}
+
+int render_tsys_info(render_tsys *t, void *h, const char *data, char kind, int count, void *out)
+{
+  auto *th = static_cast<OIIO::TextureSystem::TextureHandle *>(h);
+  // (one value is a scalar for OIIO, not an array of one)
+  TypeDesc type = kind == 's' ? TypeDesc::TypeString
+                  : kind == 'f' && count == 16 ? TypeDesc::TypeMatrix
+                  : TypeDesc(kind == 'i' ? TypeDesc::INT : TypeDesc::FLOAT, count > 1 ? count : 0);
+  if (kind == 's') {
+    ustring s;
+    if (!t->ts->get_texture_info(th, nullptr, 0, ustring(data), type, &s)) return 0;
+    *static_cast<const char **>(out) = s.c_str();  // ustrings live as long as the process
+    return 1;
+  }
+  bool ok = t->ts->get_texture_info(th, nullptr, 0, ustring(data), type, out);
+  t->ts->geterror();  // a missing item is not an error worth keeping
+  return ok ? 1 : 0;
+}
+
+float *render_tsys_read(const char *path, int *w, int *h, int *nch, int *zchan, float NP[16],
+                        float Nl[16], int *has_mats, char *err, size_t errlen)
+{
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    set_err(err, errlen, OIIO::geterror());
+    return nullptr;
+  }
+  const OIIO::ImageSpec &spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1) {
+    set_err(err, errlen, "not a 2D image");
+    return nullptr;
+  }
+  size_t count = (size_t)spec.width * spec.height * spec.nchannels;
+  float *px = static_cast<float *>(std::malloc(count * sizeof(float)));
+  if (!px) {
+    set_err(err, errlen, "out of memory");
+    return nullptr;
+  }
+  if (!in->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, px)) {
+    set_err(err, errlen, in->geterror());
+    std::free(px);
+    return nullptr;
+  }
+  *w = spec.width, *h = spec.height, *nch = spec.nchannels;
+  *zchan = 0;
+  for (int c = 0; c < spec.nchannels; c++)
+    if (spec.channelnames[c] == "Z" || spec.channelnames[c] == "z") *zchan = c;
+  const OIIO::ParamValue *a = spec.find_attribute("worldtoscreen", TypeDesc::TypeMatrix);
+  const OIIO::ParamValue *b = spec.find_attribute("worldtocamera", TypeDesc::TypeMatrix);
+  *has_mats = a && b;
+  if (a && b) {
+    std::memcpy(NP, a->data(), 16 * sizeof(float));
+    std::memcpy(Nl, b->data(), 16 * sizeof(float));
+  }
+  return px;
+}
+
+
+}  // extern "C"
+
+namespace {
+
+// RenderMan's filter names -> OIIO's (Filter2D) for the MIP levels; NULL: not known.
+const char *oiio_filter(const char *rm)
+{
+  static const char *const tab[][2] = {
+      {"box", "box"},           {"triangle", "triangle"},       {"gaussian", "gaussian"},
+      {"catmull-rom", "catmull-rom"}, {"b-spline", "bspline"}, {"bspline", "bspline"},
+      {"sinc", "sinc"},         {"mitchell", "mitchell"},       {"disk", "disk"},
+      {"lanczos", "lanczos3"},  {"blackman-harris", "blackman-harris"},
+  };
+  for (const auto &e : tab)
+    if (!std::strcmp(e[0], rm)) return e[1];
+  return nullptr;
+}
+
+// The six faces (px nx py ny pz nz) in one image, RenderMan's 3 x 2 layout
+// (px py pz / nx ny nz), each resampled to a 90-degree face when fov is wider.
+bool cube_image(const char *const *in, float fov, OIIO::ImageBuf &out, std::string &err)
+{
+  static const int slot[6][2] = {{0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 0}, {2, 1}};
+  OIIO::ImageBuf face[6];
+  int res = 0, nch = 0;
+  for (int f = 0; f < 6; f++) {
+    face[f].reset(in[f]);
+    if (!face[f].read(0, 0, true, TypeDesc::FLOAT)) {
+      err = std::string(in[f]) + ": " + face[f].geterror();
+      return false;
+    }
+    const OIIO::ImageSpec &s = face[f].spec();
+    if (s.width != s.height || (f && (s.width != res || s.nchannels != nch))) {
+      err = std::string(in[f]) + ": the six faces must be square images of one size";
+      return false;
+    }
+    res = s.width, nch = s.nchannels;
+  }
+  if (!(fov >= 90 && fov < 180)) {
+    err = "cube face fov " + std::to_string(fov) + " is not in [90, 180)";
+    return false;
+  }
+  OIIO::ImageSpec spec(3 * res, 2 * res, nch, TypeDesc::FLOAT);
+  spec.channelnames = face[0].spec().channelnames;
+  out.reset(spec);
+  // A face of fov f spans tan(f/2) each side of its axis: keep the central 90 degrees.
+  float keep = 1.0f / std::tan((float)(fov * M_PI / 360.0));
+  for (int f = 0; f < 6; f++) {
+    OIIO::ImageBuf sq;
+    if (keep < 0.9999f) {
+      float half = 0.5f * res * keep, c = 0.5f * res;
+      OIIO::ImageBuf part = OIIO::ImageBufAlgo::cut(
+          face[f], OIIO::ROI((int)std::floor(c - half), (int)std::ceil(c + half),
+                             (int)std::floor(c - half), (int)std::ceil(c + half)));
+      sq = OIIO::ImageBufAlgo::resize(part, "", 0, OIIO::ROI(0, res, 0, res));
+    } else {
+      sq = face[f];
+    }
+    if (!OIIO::ImageBufAlgo::paste(out, slot[f][0] * res, slot[f][1] * res, 0, 0, sq)) {
+      err = out.geterror();
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+extern "C" {
+
+int render_tsys_make(int kind, const char *const *in, const char *out,
+                                const render_make_opts *o, char *err, size_t errlen)
+{
+  OIIO::ImageSpec config;
+  config.tile_width = config.tile_height = 64;
+  config.tile_depth = 1;
+  config.attribute("maketx:fileformatname", gobo_texture_format(out));
+  config.attribute("Software", "Gobo librender");
+  std::string warn;
+  if (o->filter && *o->filter) {
+    const char *f = oiio_filter(o->filter);
+    if (f)
+      config.attribute("maketx:filtername", f);
+    else
+      warn = std::string("filter \"") + o->filter + "\" is not known: MIP levels box-filtered";
+  }
+  std::stringstream log;
+  bool ok;
+  if (kind == RENDER_MAKE_CUBE) {
+    OIIO::ImageBuf img;
+    std::string e;
+    if (!cube_image(in, o->fov, img, e)) {
+      set_err(err, errlen, e);
+      return -1;
+    }
+    // One level (OIIO finds the faces by the 3:2 shape and full size = the face size).
+    OIIO::ImageSpec spec = img.spec();
+    spec.full_width = spec.full_height = spec.width / 3;
+    spec.attribute("textureformat", "CubeFace Environment");
+    spec.attribute("wrapmodes", "clamp,clamp");
+    spec.attribute("fovcot", 1.0f);
+    spec.attribute("Software", "Gobo librender");
+    spec.attribute("compression", "zip");
+    auto outp = OIIO::ImageOutput::create(gobo_texture_format(out));
+    ok = outp && outp->open(out, spec) && outp->write_image(TypeDesc::FLOAT, img.localpixels()) &&
+         outp->close();
+    if (!ok) {
+      set_err(err, errlen, outp ? outp->geterror() : OIIO::geterror());
+      return -1;
+    }
+  } else {
+    OIIO::ImageBufAlgo::MakeTextureMode mode = OIIO::ImageBufAlgo::MakeTxTexture;
+    if (kind == RENDER_MAKE_LATLONG) {
+      mode = OIIO::ImageBufAlgo::MakeTxEnvLatl;
+    } else {
+      std::string wrap = std::string(o->swrap && *o->swrap ? o->swrap : "black") + "," +
+                         (o->twrap && *o->twrap ? o->twrap : "black");
+      config.attribute("wrapmodes", wrap);
+    }
+    ok = OIIO::ImageBufAlgo::make_texture(mode, in[0], out, config, &log);
+    if (!ok) {
+      set_err(err, errlen, OIIO::geterror() + " " + log.str());
+      return -1;
+    }
+  }
+  if (!warn.empty()) {
+    set_err(err, errlen, warn);
+    return 1;
+  }
+  return 0;
+}
+
+int render_tsys_write_shadow(const char *out, int w, int h, const float *z, const float NP[16],
+                             const float Nl[16], char *err, size_t errlen)
+{
+  std::string e;
+  if (gobo_shadowmap_write(out, w, h, z, NP, Nl, &e)) return 0;
+  set_err(err, errlen, e);
+  return -1;
+}
+
+int render_tsys_invert(const double m[4][4], double out[4][4])
+{
+  Imath::M44d a(m), r;
+  try {
+    r = a.inverse(true);  // throws on a singular matrix
+  } catch (...) {
+    return -1;
+  }
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) out[i][j] = r[i][j];
+  return 0;
+}
+
+}  // extern "C"

@@ -1,0 +1,535 @@
+/* test_texture.c — texture.h against images made here: a checker texture (values, blur,
+ * wrap modes), a lat-long environment along the axes, shadow maps from synthetic depth
+ * maps with known matrices (through the zfile and shadow drivers too), textureinfo, and
+ * missing or corrupt files (one error each, then the fill value). */
+#include "testutil.h"
+
+#include "texture.h"
+#include "dspy_driver.h"
+#include "zfile.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+extern const gobo_dspy_driver gobo_dspy_zfile;
+extern const gobo_dspy_driver gobo_dspy_shadow;
+
+/* ---- fixtures ---------------------------------------------------------------------- */
+
+static int nerrors, nwarnings;
+static char last_error[1024];
+
+static void on_error(void *user, int severity, const char *msg)
+{
+  (void)user;
+  if (severity == RENDER_ERROR) nerrors++;
+  if (severity == RENDER_WARNING) nwarnings++;
+  snprintf(last_error, sizeof last_error, "%s", msg);
+}
+
+static render_textures *make_textures(void)
+{
+  render_options opt;
+  render_options_init(&opt);
+  opt.error = on_error;
+  nerrors = nwarnings = 0;
+  last_error[0] = 0;
+  render_textures *t = render_textures_create(&opt);
+  assert_non_null(t);
+  return t;
+}
+
+static slvm_texopts defaults(void)
+{
+  slvm_texopts o;
+  memset(&o, 0, sizeof o);
+  o.swidth = o.twidth = 1;
+  o.samples = 16;
+  o.filter = "";
+  return o;
+}
+
+/* Binary PPM: w x h, rgb 0..255 from px (3 floats a pixel in [0,1]). */
+static void write_ppm(const char *path, int w, int h, const float *px)
+{
+  size_t hl = 32, n = hl + (size_t)w * h * 3;
+  unsigned char *b = malloc(n);
+  assert_non_null(b);
+  int l = snprintf((char *)b, hl, "P6\n%d %d\n255\n", w, h);
+  for (int i = 0; i < w * h * 3; i++) b[l + i] = (unsigned char)lrintf(px[i] * 255);
+  assert_int_equal(tu_write_file(path, b, (size_t)l + (size_t)w * h * 3), 0);
+  free(b);
+}
+
+/* A call of request req with positional arguments a. */
+static ri_call call(ri_req req, const ri_arg *a, int nargs)
+{
+  ri_call c;
+  memset(&c, 0, sizeof c);
+  c.req = req;
+  c.info = &ri_requests[req];
+  c.nargs = nargs;
+  c.args = a;
+  c.nkeys = 1;
+  return c;
+}
+
+static ri_arg S(const char *s) { ri_arg a = {1, 0, 0, (RtString)s, 0, 0, 0}; return a; }
+static ri_arg F(float f) { ri_arg a = {1, f, 0, 0, 0, 0, 0}; return a; }
+
+/* A 64 x 64 checker of 8 x 8 squares: 1 where (i/8 + j/8) is even. */
+#define CK 64
+static float checker_at(int i, int j) { return ((i / 8 + j / 8) % 2 == 0) ? 1.0f : 0.0f; }
+
+static char checker_tex[4096];
+
+static void make_checker(render_textures *t, const char *swrap, const char *twrap)
+{
+  static float px[CK * CK * 3];
+  for (int j = 0; j < CK; j++)
+    for (int i = 0; i < CK; i++)
+      for (int c = 0; c < 3; c++) px[(j * CK + i) * 3 + c] = checker_at(i, j);
+  char pic[4096];
+  snprintf(pic, sizeof pic, "%s", tu_temp_path(".ppm"));
+  write_ppm(pic, CK, CK, px);
+  snprintf(checker_tex, sizeof checker_tex, "%s", tu_temp_path(".tex"));
+  ri_arg a[7] = {S(pic), S(checker_tex), S(swrap), S(twrap), S("box"), F(1), F(1)};
+  ri_call c = call(GOBO_REQ_MakeTexture, a, 7);
+  assert_int_equal(render_make(t, &c), 0);
+  assert_int_equal(nerrors, 0);
+}
+
+/* One texture lookup of channel 0 at (s, t) over a square of side d (texture units). */
+static float tex1(render_textures *t, const char *name, float s, float tt, float d,
+                  const slvm_texopts *o)
+{
+  float c[8] = {s - d / 2, tt - d / 2, s + d / 2, tt - d / 2,
+                s + d / 2, tt + d / 2, s - d / 2, tt + d / 2};
+  const float *st[8];
+  for (int k = 0; k < 8; k++) st[k] = &c[k];
+  unsigned char on = 1;
+  float out[3] = {-1, -1, -1};
+  assert_int_equal(render_texture_lookup(t, name, 3, o, 1, &on, st, out), 0);
+  return out[0];
+}
+
+/* ---- textures ----------------------------------------------------------------------- */
+
+static void test_checker_values(void **state)
+{
+  (void)state;
+  render_textures *t = make_textures();
+  make_checker(t, "periodic", "periodic");
+  slvm_texopts o = defaults();
+  /* texel centres well inside squares: exact values (a tenth of a texel of filter) */
+  for (int j = 4; j < CK; j += 8)
+    for (int i = 4; i < CK; i += 8) {
+      float v = tex1(t, checker_tex, (i + 0.5f) / CK, (j + 0.5f) / CK, 0.1f / CK, &o);
+      assert_float_equal(v, checker_at(i, j), 0.02);
+    }
+  /* a blur of half the map averages the checker: half white */
+  o.sblur = o.tblur = 0.5f;
+  assert_float_equal(tex1(t, checker_tex, 0.3f, 0.6f, 0.1f / CK, &o), 0.5, 0.05);
+  /* a filter region of four squares (one texel of blur-free footprint each way) too */
+  o.sblur = o.tblur = 0;
+  assert_float_equal(tex1(t, checker_tex, 0.5f, 0.5f, 32.0f / CK, &o), 0.5, 0.1);
+  assert_int_equal(nerrors, 0);
+  render_textures_destroy(t);
+}
+
+static void test_wrap_modes(void **state)
+{
+  (void)state;
+  slvm_texopts o = defaults();
+  float d = 0.1f / CK;
+  /* s past 1 by 4.5 texels: periodic reads column 4 (square 0), clamp column 63 (square 7),
+     black nothing; row 4 (square 0): column 4 is white, column 63 black */
+  float s = 1 + 4.5f / CK, tt = 4.5f / CK;
+  render_textures *t = make_textures();
+  make_checker(t, "periodic", "periodic");
+  assert_float_equal(tex1(t, checker_tex, s, tt, d, &o), 1, 0.02);
+  render_textures_destroy(t);
+
+  t = make_textures();
+  make_checker(t, "clamp", "clamp");
+  assert_float_equal(tex1(t, checker_tex, s, tt, d, &o), 0, 0.02);
+  /* clamp on a white edge texel: row 60 (square 7) column 63 (square 7) is white */
+  assert_float_equal(tex1(t, checker_tex, s, 60.5f / CK, d, &o), 1, 0.02);
+  render_textures_destroy(t);
+
+  t = make_textures();
+  make_checker(t, "black", "black");
+  assert_float_equal(tex1(t, checker_tex, s, 60.5f / CK, d, &o), 0, 0.02);
+  assert_float_equal(tex1(t, checker_tex, 4.5f / CK, tt, d, &o), 1, 0.02);
+  render_textures_destroy(t);
+}
+
+static void test_channels_and_search_path(void **state)
+{
+  (void)state;
+  /* a 4 x 4 image: R 0.2, G 0.6, B 1 */
+  float px[16 * 3];
+  for (int i = 0; i < 16; i++) px[3 * i] = 0.2f, px[3 * i + 1] = 0.6f, px[3 * i + 2] = 1.0f;
+  char pic[4096];
+  snprintf(pic, sizeof pic, "%s", tu_temp_path(".ppm"));
+  write_ppm(pic, 4, 4, px);
+  render_textures *t = make_textures();
+  /* found on the search path by its base name (a plain image: no MakeTexture needed) */
+  char dir[4200];
+  snprintf(dir, sizeof dir, "/nonexistent:%s", pic);
+  *strrchr(dir, '/') = 0;
+  render_textures_searchpath(t, dir);
+  const char *base = strrchr(pic, '/') + 1;
+  slvm_texopts o = defaults();
+  o.first_channel = 1;
+  o.fill = 0.5f;
+  float c[8] = {0.4f, 0.4f, 0.6f, 0.4f, 0.6f, 0.6f, 0.4f, 0.6f};
+  const float *st[8];
+  for (int k = 0; k < 8; k++) st[k] = &c[k];
+  float out[3];
+  assert_int_equal(render_texture_lookup(t, base, 3, &o, 1, NULL, st, out), 0);
+  /* channels 1 and 2, then the fill for the channel the image lacks */
+  assert_float_equal(out[0], 0.6, 0.01);
+  assert_float_equal(out[1], 1.0, 0.01);
+  assert_float_equal(out[2], 0.5, 1e-6);
+  assert_int_equal(nerrors, 0);
+  /* textureinfo */
+  float f[16];
+  const char *s[1] = {NULL};
+  assert_int_equal(render_textureinfo(t, base, "resolution", SLVM_T_FLOAT, 2, f, s), 1);
+  assert_float_equal(f[0], 4, 0);
+  assert_float_equal(f[1], 4, 0);
+  assert_int_equal(render_textureinfo(t, base, "channels", SLVM_T_FLOAT, 1, f, s), 1);
+  assert_float_equal(f[0], 3, 0);
+  assert_int_equal(render_textureinfo(t, base, "type", SLVM_T_STRING, 1, f, s), 1);
+  assert_string_equal(s[0], "texture");
+  assert_int_equal(render_textureinfo(t, base, "exists", SLVM_T_FLOAT, 1, f, s), 1);
+  assert_float_equal(f[0], 1, 0);
+  /* wrong type, unknown data, no matrices in a plain texture */
+  assert_int_equal(render_textureinfo(t, base, "resolution", SLVM_T_FLOAT, 1, f, s), 0);
+  assert_int_equal(render_textureinfo(t, base, "nosuchdata", SLVM_T_FLOAT, 1, f, s), 0);
+  assert_int_equal(render_textureinfo(t, base, "viewingmatrix", SLVM_T_MATRIX, 1, f, s), 0);
+  assert_int_equal(nerrors, 0);
+  render_textures_destroy(t);
+}
+
+/* ---- environments ---------------------------------------------------------------------- */
+
+static void test_latlong_axes(void **state)
+{
+  (void)state;
+  /* R = s and G = t of each texel centre: the lookup tells where a direction lands */
+  enum { W = 64, H = 32 };
+  static float px[W * H * 3];
+  for (int j = 0; j < H; j++)
+    for (int i = 0; i < W; i++) {
+      px[(j * W + i) * 3 + 0] = (i + 0.5f) / W;
+      px[(j * W + i) * 3 + 1] = (j + 0.5f) / H;
+      px[(j * W + i) * 3 + 2] = 0;
+    }
+  char pic[4096], env[4096];
+  snprintf(pic, sizeof pic, "%s", tu_temp_path(".ppm"));
+  write_ppm(pic, W, H, px);
+  snprintf(env, sizeof env, "%s", tu_temp_path(".env"));
+  render_textures *t = make_textures();
+  ri_arg a[5] = {S(pic), S(env), S("gaussian"), F(1), F(1)};
+  ri_call c = call(GOBO_REQ_MakeLatLongEnvironment, a, 5);
+  assert_int_equal(render_make(t, &c), 0);
+  /* RenderMan's lat-long layout: +z at the top (t = 0), s = 1/2 + atan2(y, x) / 2 pi */
+  static const struct { float d[3]; int ch; float want; } axes[] = {
+      {{0, 0, 1}, 1, 0},       {{0, 0, -1}, 1, 1},     {{1, 0, 0}, 0, 0.5f},
+      {{0, 1, 0}, 0, 0.75f},  {{0, -1, 0}, 0, 0.25f}, {{1, 0, 0}, 1, 0.5f},
+      {{0.7071f, 0.7071f, 0}, 0, 0.625f}, {{-0.7071f, -0.7071f, 0}, 0, 0.125f},
+  };
+  slvm_texopts o = defaults();
+  for (size_t k = 0; k < sizeof axes / sizeof axes[0]; k++) {
+    float d[3] = {axes[k].d[0], axes[k].d[1], axes[k].d[2]}, out[3];
+    const float *dir[4] = {d, d, d, d};
+    assert_int_equal(render_environment_lookup(t, env, 3, &o, 1, NULL, dir, out), 0);
+    /* a pole averages a row of texels: within a texel and a half */
+    assert_float_equal(out[axes[k].ch], axes[k].want, 1.5 / H);
+  }
+  float f[1];
+  const char *s[1];
+  assert_int_equal(render_textureinfo(t, env, "type", SLVM_T_STRING, 1, f, s), 1);
+  assert_string_equal(s[0], "environment");
+  assert_int_equal(nerrors, 0);
+  render_textures_destroy(t);
+}
+
+/* ---- shadows -------------------------------------------------------------------------- */
+
+/* A zfile (zfile.h) of w x h depths with matrices NP and Nl. */
+static void write_zfile(const char *path, int w, int h, const float *z, const float NP[16],
+                        const float Nl[16], size_t keep)
+{
+  size_t n = GOBO_ZFILE_HEADER_BYTES + (size_t)w * h * 4;
+  unsigned char *b = malloc(n);
+  assert_non_null(b);
+  uint32_t magic = 0x2f0867abu;
+  int16_t wh[2] = {(int16_t)w, (int16_t)h};
+  memcpy(b, &magic, 4);
+  memcpy(b + 4, wh, 4);
+  memcpy(b + 8, NP, 64);
+  memcpy(b + 72, Nl, 64);
+  memcpy(b + 136, z, (size_t)w * h * 4);
+  assert_int_equal(tu_write_file(path, b, keep ? keep : n), 0);
+  free(b);
+}
+
+static const float identity16[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+
+/* The light looks down +z from the origin, orthographic over [-1,1]^2: NP = Nl = identity.
+   An occluder at depth 1 covers x < 0; nothing covers x >= 0. */
+static char shadow_map_path[4096];
+
+static void make_half_shadow(render_textures *t)
+{
+  enum { N = 32 };
+  float z[N * N];
+  for (int j = 0; j < N; j++)
+    for (int i = 0; i < N; i++) z[j * N + i] = i < N / 2 ? 1.0f : 1e38f;
+  char zf[4096];
+  snprintf(zf, sizeof zf, "%s", tu_temp_path(".z"));
+  write_zfile(zf, N, N, z, identity16, identity16, 0);
+  snprintf(shadow_map_path, sizeof shadow_map_path, "%s", tu_temp_path(".shd"));
+  ri_arg a[2] = {S(zf), S(shadow_map_path)};
+  ri_call c = call(GOBO_REQ_MakeShadow, a, 2);
+  assert_int_equal(render_make(t, &c), 0);
+  assert_int_equal(nerrors, 0);
+}
+
+static float shadow1(render_textures *t, const char *name, float x, float y, float z,
+                     const slvm_texopts *o)
+{
+  float p[3] = {x, y, z}, out = -1;
+  const float *P[4] = {p, p, p, p};
+  assert_int_equal(render_shadow_lookup(t, name, o, 1, NULL, P, &out), 0);
+  return out;
+}
+
+static void test_shadow_occluder(void **state)
+{
+  (void)state;
+  render_textures *t = make_textures();
+  make_half_shadow(t);
+  slvm_texopts o = defaults();
+  /* behind the occluder, in front of it, beside it, off the map */
+  assert_float_equal(shadow1(t, shadow_map_path, -0.5f, 0.2f, 2, &o), 1, 0);
+  assert_float_equal(shadow1(t, shadow_map_path, -0.5f, -0.7f, 0.5f, &o), 0, 0);
+  assert_float_equal(shadow1(t, shadow_map_path, 0.5f, 0.2f, 2, &o), 0, 0);
+  assert_float_equal(shadow1(t, shadow_map_path, -3, 0, 2, &o), 0, 0);
+  /* bias: a point just behind the occluder is lit with a bias larger than the gap */
+  assert_float_equal(shadow1(t, shadow_map_path, -0.5f, 0, 1.05f, &o), 1, 0);
+  o.bias = 0.1f;
+  assert_float_equal(shadow1(t, shadow_map_path, -0.5f, 0, 1.05f, &o), 0, 0);
+  o.bias = 0;
+  /* at the edge x = 0 with a blur of a fifth of the map: about half the samples hidden */
+  o.sblur = o.tblur = 0.2f;
+  o.samples = 64;
+  float edge = shadow1(t, shadow_map_path, 0, 0, 2, &o);
+  assert_true(edge > 0.3f && edge < 0.7f);
+  /* a quarter of the blur region in the occluder: about a quarter hidden */
+  float quarter = shadow1(t, shadow_map_path, 0.1f, 0, 2, &o);
+  assert_true(quarter > 0.1f && quarter < 0.4f);
+  assert_true(quarter < edge);
+  /* the four-corner form: a region from x = -0.3 to 0.1 is three quarters in shadow */
+  o.sblur = o.tblur = 0;
+  float p0[3] = {-0.3f, -0.1f, 2}, p1[3] = {0.1f, -0.1f, 2}, p2[3] = {0.1f, 0.1f, 2},
+        p3[3] = {-0.3f, 0.1f, 2}, out;
+  const float *P[4] = {p0, p1, p2, p3};
+  assert_int_equal(render_shadow_lookup(t, shadow_map_path, &o, 1, NULL, P, &out), 0);
+  assert_float_equal(out, 0.75, 0.1);
+  /* the frame camera moves: points arrive in its space, the map stays in world space */
+  double w2c[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 5, 1}};
+  render_textures_camera(t, w2c);
+  o = defaults();
+  assert_float_equal(shadow1(t, shadow_map_path, -0.5f, 0.2f, 7, &o), 1, 0);
+  assert_float_equal(shadow1(t, shadow_map_path, -0.5f, 0.2f, 5.5f, &o), 0, 0);
+  /* textureinfo of a shadow map: its type and its view from current space */
+  float f[16];
+  const char *s[1];
+  assert_int_equal(render_textureinfo(t, shadow_map_path, "type", SLVM_T_STRING, 1, f, s), 1);
+  assert_string_equal(s[0], "shadow");
+  assert_int_equal(render_textureinfo(t, shadow_map_path, "viewingmatrix", SLVM_T_MATRIX, 1, f,
+                                      s), 1);
+  assert_float_equal(f[14], -5, 1e-5); /* camera -> world is a move of -5 along z */
+  assert_float_equal(f[0], 1, 1e-6);
+  assert_int_equal(nerrors, 0);
+  render_textures_destroy(t);
+}
+
+/* The drivers: a 16 x 8 depth pass from a perspective light, then lookups in the map. */
+static void run_driver(const gobo_dspy_driver *d, const char *path)
+{
+  enum { W = 16, H = 8 };
+  /* light at the origin looking down +z, fov 90: screen x = x / z over [-2, 2] (the
+     default window of a 2:1 frame), y = y / z over [-1, 1] */
+  float NP[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0};
+  int size[2] = {W, H};
+  float par = 1;
+  UserParameter up[4] = {
+      {"NP", 'f', 16, NP, sizeof NP},
+      {"Nl", 'f', 16, (void *)identity16, sizeof identity16},
+      {"OriginalSize", 'i', 2, size, sizeof size},
+      {"PixelAspectRatio", 'f', 1, &par, sizeof par},
+  };
+  PtDspyDevFormat fmt[1] = {{"z", PkDspyFloat32}};
+  PtFlagStuff flags = {0};
+  PtDspyImageHandle h = NULL;
+  assert_int_equal(d->open(&h, d->name, path, W, H, 4, up, 1, fmt, &flags), PkDspyErrorNone);
+  /* a wall at depth 3 over the left half of the image (x < 0), nothing on the right */
+  float z[W * H];
+  for (int j = 0; j < H; j++)
+    for (int i = 0; i < W; i++) z[j * W + i] = i < W / 2 ? 3.0f : 1e38f;
+  /* two buckets */
+  assert_int_equal(d->data(h, 0, W, 0, H / 2, 4, (const unsigned char *)z), PkDspyErrorNone);
+  assert_int_equal(d->data(h, 0, W, H / 2, H, 4, (const unsigned char *)(z + W * H / 2)),
+                   PkDspyErrorNone);
+  assert_int_equal(d->data(h, 0, W + 1, 0, 1, 4, (const unsigned char *)z), PkDspyErrorBadParams);
+  assert_int_equal(d->close(h), PkDspyErrorNone);
+  /* a mode without z is refused */
+  PtDspyDevFormat rgb[1] = {{"r", PkDspyFloat32}};
+  assert_int_not_equal(d->open(&h, d->name, path, W, H, 4, up, 1, rgb, &flags), PkDspyErrorNone);
+}
+
+static void check_perspective_map(render_textures *t, const char *map)
+{
+  slvm_texopts o = defaults();
+  /* x / z = -1 (left half of the frame: the wall) behind and in front of the wall */
+  assert_float_equal(shadow1(t, map, -4, 0, 4, &o), 1, 0);
+  assert_float_equal(shadow1(t, map, -2, 0.5f, 2, &o), 0, 0);
+  /* right half: lit at any depth; beyond the window (x/z = 3): lit */
+  assert_float_equal(shadow1(t, map, 4, 0, 4, &o), 0, 0);
+  assert_float_equal(shadow1(t, map, -12, 0, 4, &o), 0, 0);
+  /* behind the light */
+  assert_float_equal(shadow1(t, map, -4, 0, -4, &o), 0, 0);
+}
+
+static void test_shadow_drivers(void **state)
+{
+  (void)state;
+  render_textures *t = make_textures();
+  char zf[4096], shd[4096], shd2[4096];
+  snprintf(zf, sizeof zf, "%s", tu_temp_path(".z"));
+  snprintf(shd, sizeof shd, "%s", tu_temp_path(".shd"));
+  snprintf(shd2, sizeof shd2, "%s", tu_temp_path(".tex"));
+  run_driver(&gobo_dspy_zfile, zf);
+  run_driver(&gobo_dspy_shadow, shd);
+  /* the zfile is a map too (read as one), and MakeShadow turns either into a map */
+  check_perspective_map(t, zf);
+  check_perspective_map(t, shd);
+  ri_arg a[2] = {S(zf), S(shd2)};
+  ri_call c = call(GOBO_REQ_MakeShadow, a, 2);
+  assert_int_equal(render_make(t, &c), 0);
+  check_perspective_map(t, shd2);
+  ri_arg b[2] = {S(shd), S(shd2)}; /* again from the driver's map: it is rewritten */
+  c = call(GOBO_REQ_MakeShadow, b, 2);
+  assert_int_equal(render_make(t, &c), 0);
+  check_perspective_map(t, shd2);
+  assert_int_equal(nerrors, 0);
+  render_textures_destroy(t);
+}
+
+/* ---- bad input ---------------------------------------------------------------------- */
+
+static void test_missing(void **state)
+{
+  (void)state;
+  render_textures *t = make_textures();
+  slvm_texopts o = defaults();
+  o.fill = 0.25f;
+  for (int k = 0; k < 3; k++) /* one error, whatever the number of lookups */
+    assert_float_equal(tex1(t, "nosuch.tex", 0.5f, 0.5f, 0.01f, &o), 0.25, 0);
+  assert_int_equal(nerrors, 1);
+  assert_non_null(strstr(last_error, "nosuch.tex"));
+  float d[3] = {0, 0, 1}, out[2];
+  const float *dir[4] = {d, d, d, d};
+  assert_int_equal(render_environment_lookup(t, "nosuch.env", 2, &o, 1, NULL, dir, out), 0);
+  assert_float_equal(out[0], 0.25, 0);
+  assert_float_equal(out[1], 0.25, 0);
+  assert_float_equal(shadow1(t, "nosuch.shd", 0, 0, 1, &o), 0, 0);
+  assert_float_equal(shadow1(t, "nosuch.shd", 0, 0, 1, &o), 0, 0);
+  assert_int_equal(nerrors, 3);
+  float f[16];
+  const char *s[1];
+  /* textureinfo probes quietly */
+  assert_int_equal(render_textureinfo(t, "nosuch.tex", "exists", SLVM_T_FLOAT, 1, f, s), 1);
+  assert_float_equal(f[0], 0, 0);
+  assert_int_equal(render_textureinfo(t, "nosuch.tex", "resolution", SLVM_T_FLOAT, 2, f, s), 0);
+  assert_int_equal(nerrors, 3);
+  /* an empty name is no map, and no error */
+  assert_float_equal(tex1(t, "", 0.5f, 0.5f, 0.01f, &o), 0.25, 0);
+  assert_int_equal(nerrors, 3);
+  /* Make* with a missing picture or a bad wrap mode */
+  ri_arg a[7] = {S("nosuch.ppm"), S(tu_temp_path(".tex")), S("periodic"), S("periodic"),
+                 S("box"), F(1), F(1)};
+  ri_call c = call(GOBO_REQ_MakeTexture, a, 7);
+  assert_int_not_equal(render_make(t, &c), 0);
+  assert_int_equal(nerrors, 4);
+  a[2] = S("sideways");
+  assert_int_not_equal(render_make(t, &c), 0);
+  assert_non_null(strstr(last_error, "sideways"));
+  render_textures_destroy(t);
+}
+
+static void test_corrupt(void **state)
+{
+  (void)state;
+  render_textures *t = make_textures();
+  char bad[4096];
+  snprintf(bad, sizeof bad, "%s", tu_temp_path(".tex"));
+  const char junk[] = "II*\0this is not a texture at all, just bytes";
+  assert_int_equal(tu_write_file(bad, junk, sizeof junk), 0);
+  slvm_texopts o = defaults();
+  o.fill = 0.75f;
+  assert_float_equal(tex1(t, bad, 0.5f, 0.5f, 0.01f, &o), 0.75, 0);
+  assert_float_equal(tex1(t, bad, 0.5f, 0.5f, 0.01f, &o), 0.75, 0);
+  assert_int_equal(nerrors, 1);
+  assert_float_equal(shadow1(t, bad, 0, 0, 1, &o), 0, 0);
+  assert_int_equal(nerrors, 1); /* the same name: reported already */
+  /* MakeTexture of a corrupt picture */
+  char out[4096];
+  snprintf(out, sizeof out, "%s", tu_temp_path(".tex"));
+  ri_arg a[7] = {S(bad), S(out), S("clamp"), S("clamp"), S("box"), F(1), F(1)};
+  ri_call c = call(GOBO_REQ_MakeTexture, a, 7);
+  assert_int_not_equal(render_make(t, &c), 0);
+  assert_int_equal(nerrors, 2);
+  /* a truncated zfile: MakeShadow says where */
+  enum { N = 8 };
+  float z[N * N];
+  for (int i = 0; i < N * N; i++) z[i] = 1;
+  char zf[4096];
+  snprintf(zf, sizeof zf, "%s", tu_temp_path(".z"));
+  write_zfile(zf, N, N, z, identity16, identity16, GOBO_ZFILE_HEADER_BYTES + 10);
+  ri_arg b[2] = {S(zf), S(out)};
+  c = call(GOBO_REQ_MakeShadow, b, 2);
+  assert_int_not_equal(render_make(t, &c), 0);
+  assert_non_null(strstr(last_error, "truncated"));
+  /* a plain image is not a depth map */
+  float px[4 * 3] = {0};
+  char pic[4096];
+  snprintf(pic, sizeof pic, "%s", tu_temp_path(".ppm"));
+  write_ppm(pic, 2, 2, px);
+  ri_arg d[2] = {S(pic), S(out)};
+  c = call(GOBO_REQ_MakeShadow, d, 2);
+  assert_int_not_equal(render_make(t, &c), 0);
+  assert_non_null(strstr(last_error, "not a depth map"));
+  render_textures_destroy(t);
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_checker_values),
+      cmocka_unit_test(test_wrap_modes),
+      cmocka_unit_test(test_channels_and_search_path),
+      cmocka_unit_test(test_latlong_axes),
+      cmocka_unit_test(test_shadow_occluder),
+      cmocka_unit_test(test_shadow_drivers),
+      cmocka_unit_test(test_missing),
+      cmocka_unit_test(test_corrupt),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
