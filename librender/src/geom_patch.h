@@ -76,6 +76,8 @@ void geom_bez_from_basis(const float basis[16], double c[16]);
 int geom_build_patch(render_build *b, const ri_call *c);
 int geom_build_patch_mesh(render_build *b, const ri_call *c);
 int geom_build_nupatch(render_build *b, const ri_call *c);
+/* SubdivisionMesh "catmull-clark" (geom_subdiv_cc.c), listed in geom_subdiv.c's table. */
+int geom_build_subdiv(render_build *b, const ri_call *c);
 
 /* The Newell teapot (geom_patch_teapot.c): 32 bicubic Bezier patches, z up. */
 #define GEOM_TEAPOT_PATCHES 32

@@ -184,6 +184,7 @@ static void on_geometry(void *self, const ri_call *c)
     {GOBO_REQ_Patch, geom_build_patch},
     {GOBO_REQ_PatchMesh, geom_build_patch_mesh},
     {GOBO_REQ_NuPatch, geom_build_nupatch},
+    {GOBO_REQ_SubdivisionMesh, geom_build_subdiv},
     {GOBO_REQ_COUNT, NULL},
   };
   render_geom_fn fn = find_builder(builders, c->req);

@@ -5,9 +5,10 @@ if is_variable('libri_dep')
     '../../../librender/src/geom_patch_mesh.c',
     '../../../librender/src/geom_patch_bez.c',
     '../../../librender/src/geom_patch_teapot.c',
+    '../../../librender/src/geom_subdiv_cc.c',
   )
   patch_test_inc = include_directories('../../../librender/src', '../../../librender/include')
-  foreach t : ['patch']
+  foreach t : ['patch', 'subdiv']
     test('librender-patch-' + t,
       executable('test_geom_' + t, 'test_' + t + '.c', 'fake_build.c', patch_geom_src,
         include_directories: patch_test_inc,

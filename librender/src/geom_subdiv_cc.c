@@ -1,0 +1,902 @@
+/* geom_subdiv_cc.c — SubdivisionMesh "catmull-clark" as Bezier pieces (geom_subdiv.c's table).
+ *
+ * The idea: the limit surface over a quad face whose four corners are smooth interior
+ * vertices of valence 4 (no crease or corner on the edges at its corners, eight quad
+ * neighbours) is exactly the bicubic uniform B-spline patch of its 4 x 4 neighbourhood.
+ * Such faces become one piece each.  The others (near extraordinary vertices, n-gons,
+ * creases, corners, boundaries) are refined with the Catmull-Clark rules (DeRose, Kass,
+ * Truong 1998: semi-sharp creases lose 1 of sharpness per level, the vertex rule blended
+ * where it changes) and their children tested again.  Only the faces still irregular and
+ * the faces sharing a vertex with them are kept from one level to the next: the points the
+ * next level needs (around the corners of those faces) have their whole stencils in that
+ * set, so the work stays proportional to the irregular part.  After the last level the
+ * faces still irregular become bilinear pieces through the limit positions of their
+ * corners: faces of 1/2^depth of the original, where the gap to a neighbouring bicubic
+ * piece is far below a micropolygon.
+ *
+ * Parameters: every quad of the control mesh is one class square (u along its first edge,
+ * v along its last); an n-gon is split into n quads first (one square each, u from its
+ * vertex towards the next one).  varying and facevarying variables are bilinear over each
+ * square: for an n-gon's squares the edge midpoints and the centre are appended to the
+ * variables' items.  Vertex variables are subdivided with P.  Boundaries: with
+ * "interpolateboundary" (1, or no argument) boundary edges are sharp creases and boundary
+ * vertices of two edges corners; 2: creases only; without the tag (or 0) the faces touching
+ * the boundary are not rendered, as PRMan does.
+ */
+#include "geom_patch.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define SHARP_INF 1e30f /* boundary and non-manifold edges, interpolated corners */
+#define MAX_DEPTH 6       /* levels of refinement of the irregular faces */
+#define MAX_WORK 400000   /* faces of one level above which refinement stops early */
+
+typedef struct sd_root {
+  int face;        /* uniform item */
+  int vary[4];     /* varying items at (0,0) (1,0) (0,1) (1,1) */
+  int fvary[4];    /* facevarying items at the same corners */
+  int vert[4];     /* vertex items (the bilinear default of eval_vertex: unused) */
+} sd_root;
+
+typedef struct sd_mesh {
+  int dim;
+  int nv;
+  float *vd;       /* nv x dim */
+  float *vsharp;   /* corner sharpness per vertex */
+  int nf, ncorner;
+  int *fstart;     /* nf + 1 */
+  int *fv;         /* vertex of each face corner */
+  float *fsharp;   /* sharpness of the edge from each corner to the next */
+  float *fst;      /* (s, t) of each corner in its root square (quads) */
+  int *froot;      /* root square of each face (for an n-gon: of its first child) */
+  unsigned char *flive; /* rendered and not emitted yet */
+  /* topology (sd_topology) */
+  int ne;
+  int *ev;         /* 2 per edge */
+  int *ef;         /* 2 per edge: faces, -1 none */
+  int *enf;        /* faces per edge (> 2: non-manifold) */
+  float *esharp;
+  int *fe;         /* edge of each face corner (corner -> next corner) */
+  int *vestart, *vedge; /* edges around each vertex (CSR) */
+  int *vfstart, *vface; /* faces around each vertex (CSR, with repeats for repeats) */
+} sd_mesh;
+
+static void mesh_free(sd_mesh *m)
+{
+  free(m->vd), free(m->vsharp), free(m->fstart), free(m->fv), free(m->fsharp);
+  free(m->fst), free(m->froot), free(m->flive);
+  free(m->ev), free(m->ef), free(m->enf), free(m->esharp), free(m->fe);
+  free(m->vestart), free(m->vedge), free(m->vfstart), free(m->vface);
+  memset(m, 0, sizeof *m);
+}
+
+/* Space for nv vertices, nf faces and ncorner corners; 0, or -1. */
+static int mesh_alloc(sd_mesh *m, int dim, int nv, int nf, int ncorner)
+{
+  memset(m, 0, sizeof *m);
+  m->dim = dim, m->nv = nv, m->nf = nf, m->ncorner = ncorner;
+  m->vd = malloc(sizeof(float) * ((size_t)nv * dim + 1));
+  m->vsharp = calloc((size_t)nv + 1, sizeof(float));
+  m->fstart = malloc(sizeof(int) * ((size_t)nf + 1));
+  m->fv = malloc(sizeof(int) * ((size_t)ncorner + 1));
+  m->fsharp = calloc((size_t)ncorner + 1, sizeof(float));
+  m->fst = calloc(2 * (size_t)ncorner + 1, sizeof(float));
+  m->froot = malloc(sizeof(int) * ((size_t)nf + 1));
+  m->flive = calloc((size_t)nf + 1, 1);
+  if (!m->vd || !m->vsharp || !m->fstart || !m->fv || !m->fsharp || !m->fst || !m->froot ||
+      !m->flive) {
+    mesh_free(m);
+    return -1;
+  }
+  return 0;
+}
+
+typedef struct sd_half {
+  int a, b;  /* min, max vertex */
+  int corner;
+} sd_half;
+
+static int half_cmp(const void *x, const void *y)
+{
+  const sd_half *p = x, *q = y;
+  if (p->a != q->a) return p->a < q->a ? -1 : 1;
+  if (p->b != q->b) return p->b < q->b ? -1 : 1;
+  return p->corner < q->corner ? -1 : p->corner > q->corner;
+}
+
+/* Edges (shared by the corners that name the same two vertices), their faces and
+   sharpness, and what is around each vertex.  0, or -1 (memory). */
+static int sd_topology(sd_mesh *m)
+{
+  int nc = m->ncorner;
+  sd_half *h = malloc(sizeof *h * ((size_t)nc + 1));
+  int *cface = malloc(sizeof(int) * ((size_t)nc + 1));
+  m->fe = malloc(sizeof(int) * ((size_t)nc + 1));
+  m->ev = malloc(sizeof(int) * 2 * ((size_t)nc + 1));
+  m->ef = malloc(sizeof(int) * 2 * ((size_t)nc + 1));
+  m->enf = calloc((size_t)nc + 1, sizeof(int));
+  m->esharp = calloc((size_t)nc + 1, sizeof(float));
+  m->vestart = calloc((size_t)m->nv + 2, sizeof(int));
+  m->vfstart = calloc((size_t)m->nv + 2, sizeof(int));
+  m->vface = malloc(sizeof(int) * ((size_t)nc + 1));
+  if (!h || !cface || !m->fe || !m->ev || !m->ef || !m->enf || !m->esharp || !m->vestart ||
+      !m->vfstart || !m->vface) {
+    free(h), free(cface);
+    return -1;
+  }
+  for (int f = 0; f < m->nf; f++)
+    for (int k = m->fstart[f]; k < m->fstart[f + 1]; k++) {
+      int n = m->fstart[f + 1] - m->fstart[f];
+      int a = m->fv[k], b = m->fv[m->fstart[f] + (k - m->fstart[f] + 1) % n];
+      h[k].a = a < b ? a : b, h[k].b = a < b ? b : a, h[k].corner = k;
+      cface[k] = f;
+    }
+  qsort(h, (size_t)nc, sizeof *h, half_cmp);
+  int ne = 0;
+  for (int i = 0; i < nc; i++) {
+    if (i == 0 || h[i].a != h[i - 1].a || h[i].b != h[i - 1].b) {
+      m->ev[2 * ne] = h[i].a, m->ev[2 * ne + 1] = h[i].b;
+      m->ef[2 * ne] = m->ef[2 * ne + 1] = -1;
+      ne++;
+    }
+    int e = ne - 1, k = h[i].corner;
+    m->fe[k] = e;
+    if (m->enf[e] < 2)
+      m->ef[2 * e + m->enf[e]] = cface[k];
+    m->enf[e]++;
+    if (m->fsharp[k] > m->esharp[e])
+      m->esharp[e] = m->fsharp[k];
+  }
+  m->ne = ne;
+  free(h), free(cface);
+  for (int e = 0; e < ne; e++)
+    if (m->enf[e] != 2)
+      m->esharp[e] = SHARP_INF; /* boundary or non-manifold: a sharp crease */
+  m->vedge = malloc(sizeof(int) * (2 * (size_t)ne + 1));
+  if (!m->vedge)
+    return -1;
+  for (int e = 0; e < ne; e++)
+    m->vestart[m->ev[2 * e] + 1]++, m->vestart[m->ev[2 * e + 1] + 1]++;
+  for (int v = 0; v < m->nv; v++)
+    m->vestart[v + 1] += m->vestart[v];
+  int *fill = calloc((size_t)m->nv + 1, sizeof(int));
+  if (!fill)
+    return -1;
+  for (int e = 0; e < ne; e++)
+    for (int s = 0; s < 2; s++) {
+      int v = m->ev[2 * e + s];
+      m->vedge[m->vestart[v] + fill[v]++] = e;
+    }
+  memset(fill, 0, sizeof(int) * (size_t)m->nv);
+  for (int k = 0; k < nc; k++)
+    m->vfstart[m->fv[k] + 1]++;
+  for (int v = 0; v < m->nv; v++)
+    m->vfstart[v + 1] += m->vfstart[v];
+  for (int f = 0; f < m->nf; f++)
+    for (int k = m->fstart[f]; k < m->fstart[f + 1]; k++) {
+      int v = m->fv[k];
+      m->vface[m->vfstart[v] + fill[v]++] = f;
+    }
+  free(fill);
+  return 0;
+}
+
+static int face_n(const sd_mesh *m, int f) { return m->fstart[f + 1] - m->fstart[f]; }
+
+static int other_end(const sd_mesh *m, int e, int v)
+{
+  return m->ev[2 * e] == v ? m->ev[2 * e + 1] : m->ev[2 * e];
+}
+
+static void axpy(int dim, float a, const float *x, double *y)
+{
+  for (int k = 0; k < dim; k++)
+    y[k] += a * x[k];
+}
+
+/* What rule a vertex follows: 0 smooth, 2 crease (a, b: the two sharp edges), 3 corner. */
+static int vertex_rule(const sd_mesh *m, int v, float dec, int *ea, int *eb, float *wsharp)
+{
+  int ns = 0;
+  float sum = 0;
+  *ea = *eb = -1;
+  for (int i = m->vestart[v]; i < m->vestart[v + 1]; i++) {
+    int e = m->vedge[i];
+    float s = m->esharp[e] - dec;
+    if (s > 0) {
+      if (ns == 0) *ea = e;
+      else if (ns == 1) *eb = e;
+      ns++;
+      sum += s;
+    }
+  }
+  float vs = m->vsharp[v] - dec;
+  int nfaces = m->vfstart[v + 1] - m->vfstart[v], nedges = m->vestart[v + 1] - m->vestart[v];
+  *wsharp = ns ? sum / ns : 0;
+  if (vs > 0) {
+    *wsharp = vs;
+    return 3;
+  }
+  if (ns >= 3)
+    return 3;
+  if (ns == 2)
+    return 2;
+  if (nfaces != nedges || nedges < 3)
+    return 3; /* a dangling or odd vertex: keep it where it is */
+  return 0;
+}
+
+/* The vertex point of v by rule (fp: the face points of the mesh). */
+static void vertex_point(const sd_mesh *m, int v, int rule, int ea, int eb, const double *fp,
+                         double *out)
+{
+  int dim = m->dim;
+  const float *p = m->vd + (size_t)v * dim;
+  for (int k = 0; k < dim; k++)
+    out[k] = 0;
+  if (rule == 3) {
+    axpy(dim, 1, p, out);
+  } else if (rule == 2) {
+    axpy(dim, 0.75f, p, out);
+    axpy(dim, 0.125f, m->vd + (size_t)other_end(m, ea, v) * dim, out);
+    axpy(dim, 0.125f, m->vd + (size_t)other_end(m, eb, v) * dim, out);
+  } else {
+    int n = m->vestart[v + 1] - m->vestart[v];
+    double in2 = 1.0 / ((double)n * n);
+    axpy(dim, (float)((n - 2.0) / n), p, out);
+    for (int i = m->vestart[v]; i < m->vestart[v + 1]; i++)
+      axpy(dim, (float)in2, m->vd + (size_t)other_end(m, m->vedge[i], v) * dim, out);
+    for (int i = m->vfstart[v]; i < m->vfstart[v + 1]; i++) {
+      const double *f = fp + (size_t)m->vface[i] * dim;
+      for (int k = 0; k < dim; k++)
+        out[k] += in2 * f[k];
+    }
+  }
+}
+
+/* One level of Catmull-Clark over every face of m (topology built) into c. */
+static int sd_refine(const sd_mesh *m, sd_mesh *c)
+{
+  int dim = m->dim, nv = m->nv, ne = m->ne, nf = m->nf;
+  int cnv = nv + ne + nf, cnf = m->ncorner;
+  if (mesh_alloc(c, dim, cnv, cnf, 4 * cnf))
+    return -1;
+  double *fp = calloc((size_t)nf * dim + 1, sizeof(double));
+  double *acc = malloc(sizeof(double) * 2 * ((size_t)dim + 1));
+  if (!fp || !acc) {
+    free(fp), free(acc), mesh_free(c);
+    return -1;
+  }
+  /* face points */
+  for (int f = 0; f < nf; f++) {
+    int n = face_n(m, f);
+    double *o = fp + (size_t)f * dim;
+    for (int k = m->fstart[f]; k < m->fstart[f + 1]; k++)
+      axpy(dim, 1.0f / n, m->vd + (size_t)m->fv[k] * dim, o);
+    float *co = c->vd + (size_t)(nv + ne + f) * dim;
+    for (int k = 0; k < dim; k++)
+      co[k] = (float)o[k];
+  }
+  /* edge points: smooth (v0 + v1 + f0 + f1) / 4, sharp the midpoint, blended below 1 */
+  for (int e = 0; e < ne; e++) {
+    const float *a = m->vd + (size_t)m->ev[2 * e] * dim, *b = m->vd + (size_t)m->ev[2 * e + 1] * dim;
+    float s = m->esharp[e], *co = c->vd + (size_t)(nv + e) * dim;
+    for (int k = 0; k < dim; k++) {
+      double mid = 0.5 * ((double)a[k] + b[k]);
+      if (s >= 1 || m->enf[e] != 2) {
+        co[k] = (float)mid;
+        continue;
+      }
+      double smooth = 0.25 * ((double)a[k] + b[k] + fp[(size_t)m->ef[2 * e] * dim + k] +
+                              fp[(size_t)m->ef[2 * e + 1] * dim + k]);
+      co[k] = (float)(s > 0 ? s * mid + (1 - s) * smooth : smooth);
+    }
+  }
+  /* vertex points, blended where the rule changes from this level to the next */
+  double *pa = acc, *pb = acc + dim;
+  for (int v = 0; v < nv; v++) {
+    int ea, eb, fa, fb;
+    float w, wc;
+    int r = vertex_rule(m, v, 0, &ea, &eb, &w);
+    int rc = vertex_rule(m, v, 1, &fa, &fb, &wc);
+    float *co = c->vd + (size_t)v * dim;
+    vertex_point(m, v, r, ea, eb, fp, pa);
+    if (rc != r && w < 1) {
+      vertex_point(m, v, rc, fa, fb, fp, pb);
+      for (int k = 0; k < dim; k++)
+        co[k] = (float)(w * pa[k] + (1 - w) * pb[k]);
+    } else {
+      for (int k = 0; k < dim; k++)
+        co[k] = (float)pa[k];
+    }
+    float vs = m->vsharp[v];
+    c->vsharp[v] = vs >= SHARP_INF ? vs : (vs > 1 ? vs - 1 : 0);
+  }
+  /* faces: child k of face f is (vertex k, edge k, centre, edge k-1) */
+  int cf = 0;
+  for (int f = 0; f < nf; f++) {
+    int n = face_n(m, f), base = m->fstart[f];
+    for (int k = 0; k < n; k++, cf++) {
+      int kp = (k + n - 1) % n, o = 4 * cf;
+      c->fstart[cf] = o;
+      c->fv[o] = m->fv[base + k];
+      c->fv[o + 1] = nv + m->fe[base + k];
+      c->fv[o + 2] = nv + ne + f;
+      c->fv[o + 3] = nv + m->fe[base + kp];
+      float s1 = m->esharp[m->fe[base + k]], s0 = m->esharp[m->fe[base + kp]];
+      c->fsharp[o] = s1 >= SHARP_INF ? 0 : (s1 > 1 ? s1 - 1 : 0);
+      c->fsharp[o + 3] = s0 >= SHARP_INF ? 0 : (s0 > 1 ? s0 - 1 : 0);
+      if (m->enf[m->fe[base + k]] == 2 && s1 >= SHARP_INF)
+        c->fsharp[o] = SHARP_INF; /* an infinitely sharp tag stays so */
+      if (m->enf[m->fe[base + kp]] == 2 && s0 >= SHARP_INF)
+        c->fsharp[o + 3] = SHARP_INF;
+      c->flive[cf] = m->flive[f];
+      float *st = c->fst + 2 * (size_t)o;
+      if (n == 4) {
+        c->froot[cf] = m->froot[f];
+        const float *ps = m->fst + 2 * (size_t)base;
+        int k1 = (k + 1) % 4;
+        st[0] = ps[2 * k], st[1] = ps[2 * k + 1];
+        st[2] = 0.5f * (ps[2 * k] + ps[2 * k1]), st[3] = 0.5f * (ps[2 * k + 1] + ps[2 * k1 + 1]);
+        st[4] = 0.5f * (ps[0] + ps[4]), st[5] = 0.5f * (ps[1] + ps[5]);
+        st[6] = 0.5f * (ps[2 * k] + ps[2 * kp]), st[7] = 0.5f * (ps[2 * k + 1] + ps[2 * kp + 1]);
+      } else {
+        c->froot[cf] = m->froot[f] + k; /* an n-gon's child is a root square of its own */
+        static const float unit[8] = {0, 0, 1, 0, 1, 1, 0, 1};
+        memcpy(st, unit, sizeof unit);
+      }
+    }
+  }
+  c->fstart[cf] = 4 * cf;
+  free(fp), free(acc);
+  return 0;
+}
+
+/* The faces of m kept for the next level: live ones and those sharing a vertex with
+   them, with the vertices they use.  0, or -1. */
+static int sd_prune(const sd_mesh *m, sd_mesh *c, int *nlive)
+{
+  unsigned char *vmark = calloc((size_t)m->nv + 1, 1);
+  int *vmap = malloc(sizeof(int) * ((size_t)m->nv + 1));
+  unsigned char *keep = calloc((size_t)m->nf + 1, 1);
+  if (!vmark || !vmap || !keep) {
+    free(vmark), free(vmap), free(keep);
+    return -1;
+  }
+  for (int f = 0; f < m->nf; f++)
+    if (m->flive[f])
+      for (int k = m->fstart[f]; k < m->fstart[f + 1]; k++)
+        vmark[m->fv[k]] = 1;
+  int nf = 0, ncorner = 0, nv = 0;
+  *nlive = 0;
+  for (int f = 0; f < m->nf; f++) {
+    for (int k = m->fstart[f]; k < m->fstart[f + 1] && !keep[f]; k++)
+      keep[f] = vmark[m->fv[k]];
+    if (keep[f])
+      nf++, ncorner += face_n(m, f), *nlive += m->flive[f];
+  }
+  for (int v = 0; v < m->nv; v++)
+    vmap[v] = -1;
+  for (int f = 0; f < m->nf; f++)
+    if (keep[f])
+      for (int k = m->fstart[f]; k < m->fstart[f + 1]; k++)
+        if (vmap[m->fv[k]] < 0)
+          vmap[m->fv[k]] = nv++;
+  int err = mesh_alloc(c, m->dim, nv, nf, ncorner);
+  if (!err) {
+    for (int v = 0; v < m->nv; v++)
+      if (vmap[v] >= 0) {
+        memcpy(c->vd + (size_t)vmap[v] * m->dim, m->vd + (size_t)v * m->dim,
+               sizeof(float) * (size_t)m->dim);
+        c->vsharp[vmap[v]] = m->vsharp[v];
+      }
+    int cf = 0, ck = 0;
+    for (int f = 0; f < m->nf; f++) {
+      if (!keep[f])
+        continue;
+      c->fstart[cf] = ck;
+      c->froot[cf] = m->froot[f];
+      c->flive[cf] = m->flive[f];
+      for (int k = m->fstart[f]; k < m->fstart[f + 1]; k++, ck++) {
+        c->fv[ck] = vmap[m->fv[k]];
+        c->fsharp[ck] = m->fsharp[k];
+        c->fst[2 * ck] = m->fst[2 * k], c->fst[2 * ck + 1] = m->fst[2 * k + 1];
+      }
+      cf++;
+    }
+    c->fstart[cf] = ck;
+  }
+  free(vmark), free(vmap), free(keep);
+  return err;
+}
+
+/* Position of vertex v in face f, or -1. */
+static int corner_of(const sd_mesh *m, int f, int v)
+{
+  for (int k = m->fstart[f]; k < m->fstart[f + 1]; k++)
+    if (m->fv[k] == v)
+      return k - m->fstart[f];
+  return -1;
+}
+
+/* The vertex of quad g next to a that is not b. */
+static int next_to(const sd_mesh *m, int g, int a, int b)
+{
+  int k = corner_of(m, g, a), base = m->fstart[g];
+  int p = m->fv[base + (k + 3) % 4], n = m->fv[base + (k + 1) % 4];
+  return p == b ? n : p;
+}
+
+static int across(const sd_mesh *m, int e, int f)
+{
+  return m->ef[2 * e] == f ? m->ef[2 * e + 1] : m->ef[2 * e];
+}
+
+/* The first corner (in loop order) of quad f at its smallest (s, t). */
+static int first_corner(const sd_mesh *m, int f)
+{
+  const float *st = m->fst + 2 * (size_t)m->fstart[f];
+  int best = 0;
+  for (int k = 1; k < 4; k++)
+    if (st[2 * k] + st[2 * k + 1] < st[2 * best] + st[2 * best + 1])
+      best = k;
+  return best;
+}
+
+/* The 16 points of quad f when its limit surface is one B-spline patch; 1, or 0. */
+static int regular_grid(const sd_mesh *m, int f, int g[16])
+{
+  if (face_n(m, f) != 4)
+    return 0;
+  int base = m->fstart[f], k0 = first_corner(m, f), c[4];
+  for (int i = 0; i < 4; i++)
+    c[i] = m->fv[base + (k0 + i) % 4];
+  for (int i = 0; i < 4; i++) {
+    int v = c[i];
+    if (m->vsharp[v] > 0 || m->vestart[v + 1] - m->vestart[v] != 4 ||
+        m->vfstart[v + 1] - m->vfstart[v] != 4)
+      return 0;
+    for (int j = m->vestart[v]; j < m->vestart[v + 1]; j++)
+      if (m->esharp[m->vedge[j]] > 0 || m->enf[m->vedge[j]] != 2)
+        return 0;
+    for (int j = m->vfstart[v]; j < m->vfstart[v + 1]; j++)
+      if (face_n(m, m->vface[j]) != 4)
+        return 0;
+  }
+  /* grid (row j = v, column i = u): c0 (1,1) c1 (2,1) c2 (2,2) c3 (1,2) */
+  static const int at[4][2] = {{1, 1}, {2, 1}, {2, 2}, {1, 2}};
+  /* the outward step of each corner along u and v */
+  static const int du[4] = {-1, 1, 1, -1}, dv[4] = {-1, -1, 1, 1};
+  for (int i = 0; i < 4; i++)
+    g[at[i][1] * 4 + at[i][0]] = c[i];
+  for (int i = 0; i < 4; i++) {
+    int v = c[i], nu_ = c[i ^ 1], nv_ = c[3 - i]; /* the corners next along u and along v */
+    int eu = -1, ev = -1;
+    for (int j = m->vestart[v]; j < m->vestart[v + 1]; j++) {
+      int o = other_end(m, m->vedge[j], v);
+      if (o == nu_) eu = m->vedge[j];
+      if (o == nv_) ev = m->vedge[j];
+    }
+    if (eu < 0 || ev < 0)
+      return 0;
+    int fu = across(m, ev, f); /* across the edge along v: holds the next point in u */
+    int fv = across(m, eu, f);
+    if (fu < 0 || fv < 0)
+      return 0;
+    int pu = next_to(m, fu, v, nv_), pv = next_to(m, fv, v, nu_);
+    int x = at[i][0], y = at[i][1];
+    g[y * 4 + x + du[i]] = pu;
+    g[(y + dv[i]) * 4 + x] = pv;
+    /* the diagonal: the fourth face around v */
+    int d = -1;
+    for (int j = m->vfstart[v]; j < m->vfstart[v + 1]; j++) {
+      int h = m->vface[j];
+      if (h != f && h != fu && h != fv)
+        d = h;
+    }
+    if (d < 0)
+      return 0;
+    int kd = corner_of(m, d, v);
+    g[(y + dv[i]) * 4 + x + du[i]] = m->fv[m->fstart[d] + (kd + 2) % 4];
+  }
+  return 1;
+}
+
+/* The limit position of vertex v (all faces around it quads). */
+static void limit_point(const sd_mesh *m, int v, float *out)
+{
+  int dim = m->dim, ea, eb;
+  float w;
+  int r = vertex_rule(m, v, 0, &ea, &eb, &w);
+  const float *p = m->vd + (size_t)v * dim;
+  double *acc = calloc((size_t)dim + 1, sizeof(double));
+  if (!acc) {
+    memcpy(out, p, sizeof(float) * (size_t)dim);
+    return;
+  }
+  if (r == 3) {
+    axpy(dim, 1, p, acc);
+  } else if (r == 2) {
+    axpy(dim, 4.0f / 6, p, acc);
+    axpy(dim, 1.0f / 6, m->vd + (size_t)other_end(m, ea, v) * dim, acc);
+    axpy(dim, 1.0f / 6, m->vd + (size_t)other_end(m, eb, v) * dim, acc);
+  } else {
+    /* (n^2 v + 4 sum e + sum d) / (n (n + 5)) over the edge and diagonal neighbours */
+    int n = m->vestart[v + 1] - m->vestart[v];
+    float s = 1.0f / (n * (n + 5.0f));
+    axpy(dim, (float)n * n * s, p, acc);
+    for (int i = m->vestart[v]; i < m->vestart[v + 1]; i++)
+      axpy(dim, 4 * s, m->vd + (size_t)other_end(m, m->vedge[i], v) * dim, acc);
+    for (int i = m->vfstart[v]; i < m->vfstart[v + 1]; i++) {
+      int f = m->vface[i], k = corner_of(m, f, v);
+      axpy(dim, s, m->vd + (size_t)m->fv[m->fstart[f] + (k + 2) % 4] * dim, acc);
+    }
+  }
+  for (int k = 0; k < dim; k++)
+    out[k] = (float)acc[k];
+  free(acc);
+}
+
+typedef struct sd_emit {
+  render_build *b;
+  render_geom *g;
+  geom_bez_set *set;
+  const sd_root *roots;
+  double bspline[16];
+  int dropped;
+} sd_emit;
+
+static int emit(sd_emit *em, const sd_mesh *m, int f, int deg, const float *vd, const int *idx)
+{
+  static const double id2[4] = {1, 0, 0, 1};
+  const float *st = m->fst + 2 * (size_t)m->fstart[f];
+  float rect[4] = {st[0], st[0], st[1], st[1]};
+  for (int k = 1; k < 4; k++) {
+    if (st[2 * k] < rect[0]) rect[0] = st[2 * k];
+    if (st[2 * k] > rect[1]) rect[1] = st[2 * k];
+    if (st[2 * k + 1] < rect[2]) rect[2] = st[2 * k + 1];
+    if (st[2 * k + 1] > rect[3]) rect[3] = st[2 * k + 1];
+  }
+  const double *cm = deg == 3 ? em->bspline : id2;
+  int ns = deg + 1;
+  long i = geom_bez_add(em->set, deg, deg, cm, ns, cm, ns, vd, idx, rect);
+  if (i < 0)
+    return -1;
+  const geom_bez *bz = &em->set->patch[i];
+  for (long q = 0; q < (long)ns * ns; q++)
+    for (int k = 0; k < em->set->npkeys * 3; k++)
+      if (!isfinite(em->set->cp[bz->off + q * em->set->dim + k])) {
+        em->dropped++;
+        return 0;
+      }
+  const sd_root *r = &em->roots[m->froot[f]];
+  render_patch p;
+  memset(&p, 0, sizeof p);
+  p.cls = &geom_bez_class;
+  p.geom = em->g;
+  p.u0 = rect[0], p.u1 = rect[1], p.v0 = rect[2], p.v1 = rect[3];
+  p.gu[1] = p.gv[1] = 1;
+  p.face = r->face;
+  memcpy(p.varying, r->vary, sizeof p.varying);
+  memcpy(p.facevarying, r->fvary, sizeof p.facevarying);
+  memcpy(p.vertex, r->vert, sizeof p.vertex);
+  p.index = (int)i;
+  return render_submit(em->b, &p);
+}
+
+/* Emits the live faces of m that are regular (and, when last, every live face as bilinear
+   through its corners' limit points).  0, or -1. */
+static int sd_emit_level(sd_emit *em, sd_mesh *m, int level, int last)
+{
+  float *lim = malloc(sizeof(float) * 4 * ((size_t)m->dim + 1));
+  if (!lim)
+    return -1;
+  int err = 0;
+  for (int f = 0; f < m->nf && !err; f++) {
+    if (!m->flive[f])
+      continue;
+    int grid[16];
+    if ((level > 0 || face_n(m, f) == 4) && regular_grid(m, f, grid)) {
+      err = emit(em, m, f, 3, m->vd, grid);
+      m->flive[f] = 0;
+    } else if (last && face_n(m, f) == 4) {
+      int k0 = first_corner(m, f), base = m->fstart[f];
+      static const int order[4] = {0, 1, 3, 2}; /* (0,0) (1,0) (0,1) (1,1) */
+      for (int i = 0; i < 4; i++)
+        limit_point(m, m->fv[base + (k0 + order[i]) % 4], lim + (size_t)i * m->dim);
+      static const int idx[4] = {0, 1, 2, 3};
+      err = emit(em, m, f, 1, lim, idx);
+      m->flive[f] = 0;
+    }
+  }
+  free(lim);
+  return err;
+}
+
+/* ---- the request ---- */
+
+static int find_edge(const sd_mesh *m, int a, int b)
+{
+  for (int i = m->vestart[a]; i < m->vestart[a + 1]; i++)
+    if (other_end(m, m->vedge[i], a) == b)
+      return m->vedge[i];
+  return -1;
+}
+
+/* Reads the tags into m (topology built); *ib: interpolateboundary mode.  0, or -1. */
+static int read_tags(render_build *b, const ri_call *c, sd_mesh *m, unsigned char *hole,
+                     int *ib)
+{
+  const ri_arg *a = c->args;
+  int ntags = a[3].n, io = 0, fo = 0;
+  *ib = 0;
+  for (int t = 0; t < ntags; t++) {
+    const char *tag = a[3].sv[t] ? a[3].sv[t] : "";
+    int ni = a[4].iv[2 * t], nfl = a[4].iv[2 * t + 1];
+    const RtInt *iv = ni > 0 ? a[5].iv + io : NULL;
+    const RtFloat *fv = nfl > 0 ? a[6].fv + fo : NULL;
+    io += ni, fo += nfl;
+    if (!strcmp(tag, "hole")) {
+      for (int i = 0; i < ni; i++) {
+        if (iv[i] < 0 || iv[i] >= m->nf) {
+          render_build_msg(b, RIE_ERROR, "SubdivisionMesh: hole face %d of %d", (int)iv[i],
+                           m->nf);
+          return -1;
+        }
+        hole[iv[i]] = 1;
+      }
+    } else if (!strcmp(tag, "crease")) {
+      if (nfl < 1 || ni < 2) {
+        render_build_msg(b, RIE_ERROR, "SubdivisionMesh: crease with %d vertices and %d "
+                         "sharpness values (2 or more, and 1)", ni, nfl);
+        return -1;
+      }
+      for (int i = 0; i + 1 < ni; i++) {
+        int v0 = iv[i], v1 = iv[i + 1];
+        int e = v0 >= 0 && v0 < m->nv && v1 >= 0 && v1 < m->nv ? find_edge(m, v0, v1) : -1;
+        if (e < 0) {
+          render_build_msg(b, RIE_ERROR, "SubdivisionMesh: crease: no edge %d-%d", v0, v1);
+          return -1;
+        }
+        if (fv[0] > m->esharp[e])
+          m->esharp[e] = fv[0];
+      }
+    } else if (!strcmp(tag, "corner")) {
+      if (nfl != 1 && nfl != ni) {
+        render_build_msg(b, RIE_ERROR, "SubdivisionMesh: corner with %d vertices and %d "
+                         "sharpness values (1 or one each)", ni, nfl);
+        return -1;
+      }
+      for (int i = 0; i < ni; i++) {
+        if (iv[i] < 0 || iv[i] >= m->nv) {
+          render_build_msg(b, RIE_ERROR, "SubdivisionMesh: corner vertex %d of %d",
+                           (int)iv[i], m->nv);
+          return -1;
+        }
+        float s = fv[nfl == 1 ? 0 : i];
+        if (s > m->vsharp[iv[i]])
+          m->vsharp[iv[i]] = s;
+      }
+    } else if (!strcmp(tag, "interpolateboundary")) {
+      *ib = ni > 0 ? iv[0] : 1;
+    } else if (!strcmp(tag, "facevaryinginterpolateboundary") ||
+               !strcmp(tag, "facevaryingpropagatecorners")) {
+      /* facevarying variables are bilinear over each face: nothing to interpolate */
+    } else {
+      render_build_msg(b, RIE_WARNING, "SubdivisionMesh: unknown tag \"%s\" ignored", tag);
+    }
+  }
+  return 0;
+}
+
+/* Appends to every varying and facevarying variable of g the items of the n-gons' squares:
+   per n-gon, the midpoint of each edge, then the centre.  0, or -1. */
+static int extend_items(render_geom *g, const ri_call *c, long extra)
+{
+  const RtInt *nverts = c->args[1].iv, *verts = c->args[2].iv;
+  for (int i = 0; i < g->npv; i++) {
+    render_pv *pv = &g->pv[i];
+    if (pv->cls != GOBO_CLASS_VARYING && pv->cls != GOBO_CLASS_FACEVARYING)
+      continue;
+    int nc = pv->ncomp, fvcls = pv->cls == GOBO_CLASS_FACEVARYING;
+    float *d = realloc(pv->data, sizeof(float) * ((size_t)(pv->nitems + extra) * nc));
+    if (!d)
+      return -1;
+    pv->data = d;
+    long at = pv->nitems, corner = 0;
+    for (int f = 0; f < c->args[1].n; f++) {
+      int n = nverts[f];
+      if (n != 4) {
+        float *ctr = d + (size_t)(at + n) * nc;
+        memset(ctr, 0, sizeof(float) * (size_t)nc);
+        for (int k = 0; k < n; k++) {
+          long ia = fvcls ? corner + k : verts[corner + k];
+          long ib = fvcls ? corner + (k + 1) % n : verts[corner + (k + 1) % n];
+          for (int q = 0; q < nc; q++) {
+            d[(size_t)(at + k) * nc + q] = 0.5f * (d[ia * nc + q] + d[ib * nc + q]);
+            ctr[q] += d[ia * nc + q] / n;
+          }
+        }
+        at += n + 1;
+      }
+      corner += n;
+    }
+    pv->nitems = (int)at;
+  }
+  return 0;
+}
+
+int geom_build_subdiv(render_build *b, const ri_call *c)
+{
+  const ri_arg *a = c->args;
+  const char *scheme = a[0].s ? a[0].s : "";
+  if (strcmp(scheme, "catmull-clark")) {
+    render_build_msg(b, RIE_UNIMPLEMENT, "SubdivisionMesh: unknown scheme \"%s\" "
+                     "(catmull-clark): skipped", scheme);
+    return -1;
+  }
+  int nfaces = a[1].n, ncorner = a[2].n, nv = c->count[GOBO_CLASS_VERTEX];
+  for (int f = 0; f < nfaces; f++)
+    if (a[1].iv[f] < 3) {
+      render_build_msg(b, RIE_ERROR, "SubdivisionMesh: face %d has %d vertices", f,
+                       (int)a[1].iv[f]);
+      return -1;
+    }
+  for (int k = 0, f = 0, end = 0; k < ncorner; k++) {
+    while (k >= end)
+      end += a[1].iv[f++];
+    int start = end - a[1].iv[f - 1];
+    int next = k + 1 < end ? k + 1 : start;
+    if (a[2].iv[k] < 0 || a[2].iv[k] >= nv || a[2].iv[k] == a[2].iv[next]) {
+      render_build_msg(b, RIE_ERROR, "SubdivisionMesh: face %d: vertex %d %s", f - 1,
+                       (int)a[2].iv[k], a[2].iv[k] == a[2].iv[next] ? "repeated" : "out of range");
+      return -1;
+    }
+  }
+  render_geom *g = render_geom_new(b, c, NULL, NULL);
+  if (!g)
+    return -1;
+  geom_bez_set *set = geom_bez_set_create(g, 0);
+  if (!set) {
+    render_build_msg(b, RIE_NOMEM, "SubdivisionMesh: out of memory");
+    render_geom_unref(g);
+    return -1;
+  }
+  g->data = set;
+  g->free_data = geom_bez_set_free;
+  int nk = set->npkeys, err = 0;
+  float *pts[RENDER_MAX_KEYS] = {0}, *hw[RENDER_MAX_KEYS] = {0};
+  for (int k = 0; k < nk && !err; k++) {
+    int n = 0;
+    pts[k] = render_build_points(b, c, k, 0, 0, &n, NULL);
+    if (!pts[k] || n != nv)
+      err = -1;
+  }
+  sd_mesh m0, cur, next;
+  memset(&m0, 0, sizeof m0), memset(&cur, 0, sizeof cur), memset(&next, 0, sizeof next);
+  unsigned char *hole = calloc((size_t)nfaces + 1, 1);
+  sd_root *roots = NULL;
+  float *vd = err ? NULL : geom_bez_vertex_data(set, g, nv, pts, hw);
+  for (int k = 0; k < nk; k++)
+    free(pts[k]);
+  if (err || !vd || !hole || mesh_alloc(&m0, set->dim, nv, nfaces, ncorner)) {
+    if (!err)
+      render_build_msg(b, RIE_NOMEM, "SubdivisionMesh: out of memory");
+    err = -1;
+    goto done;
+  }
+  memcpy(m0.vd, vd, sizeof(float) * (size_t)nv * set->dim);
+  /* roots: one per quad, n per n-gon */
+  int nroots = 0, ngon_items = 0;
+  for (int f = 0, k = 0; f < nfaces; k += a[1].iv[f], f++) {
+    m0.fstart[f] = k;
+    nroots += a[1].iv[f] == 4 ? 1 : a[1].iv[f];
+    ngon_items += a[1].iv[f] == 4 ? 0 : a[1].iv[f] + 1;
+  }
+  m0.fstart[nfaces] = ncorner;
+  memcpy(m0.fv, a[2].iv, sizeof(int) * (size_t)ncorner);
+  roots = malloc(sizeof *roots * ((size_t)nroots + 1));
+  if (!roots || sd_topology(&m0) || extend_items(g, c, ngon_items)) {
+    render_build_msg(b, RIE_NOMEM, "SubdivisionMesh: out of memory");
+    err = -1;
+    goto done;
+  }
+  int ib;
+  if (read_tags(b, c, &m0, hole, &ib)) {
+    err = -1;
+    goto done;
+  }
+  if (ib == 1)
+    for (int v = 0; v < nv; v++)
+      if (m0.vestart[v + 1] - m0.vestart[v] == 2 && m0.vfstart[v + 1] - m0.vfstart[v] == 1)
+        m0.vsharp[v] = SHARP_INF;
+  /* the corners' edge sharpness, which the levels below carry */
+  for (int k = 0; k < ncorner; k++)
+    m0.fsharp[k] = m0.enf[m0.fe[k]] == 2 ? m0.esharp[m0.fe[k]] : 0;
+  int nvary = c->count[GOBO_CLASS_VARYING], nfvary = c->count[GOBO_CLASS_FACEVARYING];
+  for (int f = 0, r = 0, item = 0; f < nfaces; f++) {
+    int n = a[1].iv[f], base = m0.fstart[f];
+    m0.froot[f] = r;
+    m0.flive[f] = !hole[f];
+    if (ib == 0)
+      for (int k = base; k < base + n; k++) {
+        int v = m0.fv[k];
+        for (int i = m0.vestart[v]; i < m0.vestart[v + 1]; i++)
+          if (m0.enf[m0.vedge[i]] == 1)
+            m0.flive[f] = 0; /* touches the boundary: not rendered without the tag */
+      }
+    if (n == 4) {
+      static const float unit[8] = {0, 0, 1, 0, 1, 1, 0, 1};
+      memcpy(m0.fst + 2 * (size_t)base, unit, sizeof unit);
+      static const int order[4] = {0, 1, 3, 2};
+      sd_root *rt = &roots[r++];
+      rt->face = f;
+      for (int i = 0; i < 4; i++) {
+        rt->vary[i] = rt->vert[i] = m0.fv[base + order[i]];
+        rt->fvary[i] = base + order[i];
+      }
+    } else {
+      for (int k = 0; k < n; k++) {
+        sd_root *rt = &roots[r++];
+        int kp = (k + n - 1) % n;
+        rt->face = f;
+        rt->vary[0] = m0.fv[base + k], rt->fvary[0] = base + k;
+        rt->vary[1] = nvary + item + k, rt->fvary[1] = nfvary + item + k;
+        rt->vary[2] = nvary + item + kp, rt->fvary[2] = nfvary + item + kp;
+        rt->vary[3] = nvary + item + n, rt->fvary[3] = nfvary + item + n;
+        for (int i = 0; i < 4; i++)
+          rt->vert[i] = m0.fv[base + k];
+      }
+      item += n + 1;
+    }
+  }
+  sd_emit em = {b, g, set, roots, {0}, 0};
+  static const float bspline[16] = {-1 / 6.f, 3 / 6.f, -3 / 6.f, 1 / 6.f, 3 / 6.f, -6 / 6.f,
+                                    3 / 6.f, 0, -3 / 6.f, 0, 3 / 6.f, 0, 1 / 6.f, 4 / 6.f,
+                                    1 / 6.f, 0};
+  geom_bez_from_basis(bspline, em.bspline);
+  /* level 0, then refine what is left */
+  cur = m0;
+  memset(&m0, 0, sizeof m0);
+  for (int level = 0; !err; level++) {
+    int nlive = 0;
+    err = sd_emit_level(&em, &cur, level, level == MAX_DEPTH);
+    if (err || level == MAX_DEPTH)
+      break;
+    sd_mesh kept;
+    if (sd_prune(&cur, &kept, &nlive)) {
+      err = -1;
+      break;
+    }
+    mesh_free(&cur);
+    if (nlive == 0) {
+      mesh_free(&kept);
+      break;
+    }
+    if (sd_topology(&kept) || sd_refine(&kept, &next) || sd_topology(&next)) {
+      mesh_free(&kept);
+      err = -1;
+      break;
+    }
+    mesh_free(&kept);
+    cur = next;
+    memset(&next, 0, sizeof next);
+    if (cur.nf > MAX_WORK && level >= 1) {
+      /* too much irregular surface for more levels: the bilinear limit faces now */
+      err = sd_emit_level(&em, &cur, level + 1, 1);
+      break;
+    }
+  }
+  if (err)
+    render_build_msg(b, RIE_NOMEM, "SubdivisionMesh: out of memory");
+  if (em.dropped)
+    render_build_msg(b, RIE_WARNING, "SubdivisionMesh: %d pieces with NaN or infinite "
+                     "positions skipped", em.dropped);
+done:
+  mesh_free(&m0), mesh_free(&cur), mesh_free(&next);
+  free(vd), free(hole), free(roots);
+  render_geom_unref(g);
+  return err;
+}
