@@ -18,6 +18,7 @@ extern "C" {
 #include <new>
 #include <sstream>
 #include <string>
+#include <vector>
 
 using OIIO::TextureOpt;
 using OIIO::TypeDesc;
@@ -66,12 +67,16 @@ render_tsys *render_tsys_create(void)
 {
   render_tsys *t = new (std::nothrow) render_tsys;
   if (!t) return nullptr;
-  // Our own system (not the process-wide one): its cache lives from RiBegin to RiEnd.
-  t->ts = OIIO::TextureSystem::create(false);
+  // The process-wide system: its tile cache outlives a render (the next frame, the
+  // previewer's next render find the textures warm); files changed on disk since are
+  // dropped here.  (A private one cannot be freed cleanly: OIIO 2.4 deletes it through the
+  // wrong type, which ASan reports.)
+  t->ts = OIIO::TextureSystem::create(true);
   if (!t->ts) {
     delete t;
     return nullptr;
   }
+  t->ts->invalidate_all(false);
   // Plain images work too (MIP levels made in memory); RenderMan's lat-long layout (+z up).
   t->ts->attribute("automip", 1);
   t->ts->attribute("autotile", 64);
@@ -235,11 +240,12 @@ const char *oiio_filter(const char *rm)
   return nullptr;
 }
 
-// The six faces (px nx py ny pz nz) in one image, RenderMan's 3 x 2 layout
-// (px py pz / nx ny nz), each resampled to a 90-degree face when fov is wider.
-bool cube_image(const char *const *in, float fov, OIIO::ImageBuf &out, std::string &err)
+// The six faces (px nx py ny pz nz) resampled into one lat-long map (4 res x 2 res), so
+// cube maps are looked up, filtered and MIP-mapped as lat-long ones (OIIO's environment()
+// reads only lat-long layouts).  Faces as RenderMan renders them: each a left-handed view
+// down its axis, up +y (px nx pz nz), -z (py), +z (ny); fov >= 90 degrees.
+bool cube_to_latlong(const char *const *in, float fov, OIIO::ImageBuf &out, std::string &err)
 {
-  static const int slot[6][2] = {{0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 0}, {2, 1}};
   OIIO::ImageBuf face[6];
   int res = 0, nch = 0;
   for (int f = 0; f < 6; f++) {
@@ -259,27 +265,27 @@ bool cube_image(const char *const *in, float fov, OIIO::ImageBuf &out, std::stri
     err = "cube face fov " + std::to_string(fov) + " is not in [90, 180)";
     return false;
   }
-  OIIO::ImageSpec spec(3 * res, 2 * res, nch, TypeDesc::FLOAT);
+  float scale = 1.0f / std::tan((float)(fov * M_PI / 360.0));  // a face spans tan(fov/2)
+  int W = 4 * res, H = 2 * res;
+  OIIO::ImageSpec spec(W, H, nch, TypeDesc::FLOAT);
   spec.channelnames = face[0].spec().channelnames;
   out.reset(spec);
-  // A face of fov f spans tan(f/2) each side of its axis: keep the central 90 degrees.
-  float keep = 1.0f / std::tan((float)(fov * M_PI / 360.0));
-  for (int f = 0; f < 6; f++) {
-    OIIO::ImageBuf sq;
-    if (keep < 0.9999f) {
-      float half = 0.5f * res * keep, c = 0.5f * res;
-      OIIO::ImageBuf part = OIIO::ImageBufAlgo::cut(
-          face[f], OIIO::ROI((int)std::floor(c - half), (int)std::ceil(c + half),
-                             (int)std::floor(c - half), (int)std::ceil(c + half)));
-      sq = OIIO::ImageBufAlgo::resize(part, "", 0, OIIO::ROI(0, res, 0, res));
-    } else {
-      sq = face[f];
+  std::vector<float> px(nch);
+  for (int j = 0; j < H; j++)
+    for (int i = 0; i < W; i++) {
+      // RenderMan's lat-long direction of texel (i, j): +z at t = 0, s = 1/2 + atan2(y,x)/2pi
+      double phi = ((i + 0.5) / W - 0.5) * 2 * M_PI, theta = (j + 0.5) / H * M_PI;
+      double x = std::sin(theta) * std::cos(phi), y = std::sin(theta) * std::sin(phi);
+      double z = std::cos(theta), ax = std::fabs(x), ay = std::fabs(y), az = std::fabs(z);
+      int f;
+      double u, v;  // right and down on the face, in [-1, 1] at 90 degrees
+      if (ax >= ay && ax >= az) f = x > 0 ? 0 : 1, u = (x > 0 ? -z : z) / ax, v = -y / ax;
+      else if (ay >= az) f = y > 0 ? 2 : 3, u = x / ay, v = (y > 0 ? z : -z) / ay;
+      else f = z > 0 ? 4 : 5, u = (z > 0 ? x : -x) / az, v = -y / az;
+      face[f].interppixel_NDC((float)(0.5 * (u * scale + 1)), (float)(0.5 * (v * scale + 1)),
+                              px.data(), OIIO::ImageBuf::WrapClamp);
+      out.setpixel(i, j, px.data());
     }
-    if (!OIIO::ImageBufAlgo::paste(out, slot[f][0] * res, slot[f][1] * res, 0, 0, sq)) {
-      err = out.geterror();
-      return false;
-    }
-  }
   return true;
 }
 
@@ -308,23 +314,14 @@ int render_tsys_make(int kind, const char *const *in, const char *out,
   if (kind == RENDER_MAKE_CUBE) {
     OIIO::ImageBuf img;
     std::string e;
-    if (!cube_image(in, o->fov, img, e)) {
+    if (!cube_to_latlong(in, o->fov, img, e)) {
       set_err(err, errlen, e);
       return -1;
     }
-    // One level (OIIO finds the faces by the 3:2 shape and full size = the face size).
-    OIIO::ImageSpec spec = img.spec();
-    spec.full_width = spec.full_height = spec.width / 3;
-    spec.attribute("textureformat", "CubeFace Environment");
-    spec.attribute("wrapmodes", "clamp,clamp");
-    spec.attribute("fovcot", 1.0f);
-    spec.attribute("Software", "Gobo librender");
-    spec.attribute("compression", "zip");
-    auto outp = OIIO::ImageOutput::create(gobo_texture_format(out));
-    ok = outp && outp->open(out, spec) && outp->write_image(TypeDesc::FLOAT, img.localpixels()) &&
-         outp->close();
+    ok = OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxEnvLatl, img, out, config,
+                                          &log);
     if (!ok) {
-      set_err(err, errlen, outp ? outp->geterror() : OIIO::geterror());
+      set_err(err, errlen, OIIO::geterror() + " " + log.str());
       return -1;
     }
   } else {

@@ -258,6 +258,101 @@ static void test_latlong_axes(void **state)
   render_textures_destroy(t);
 }
 
+/* Six uniform faces (px nx py ny pz nz), each its own colour: a direction along an axis
+   reads its face.  fov 120: the border beyond 90 degrees (another colour) is cut away. */
+static void test_cube_faces(void **state)
+{
+  (void)state;
+  static const float col[6][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1},
+                                  {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};
+  static const float axis[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0},
+                                   {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  enum { R = 24 };
+  static char face[6][4096];
+  char env[4096];
+  float fovs[2] = {90, 120};
+  for (int pass = 0; pass < 2; pass++) {
+    float px[R * R * 3];
+    for (int f = 0; f < 6; f++) {
+      for (int j = 0; j < R; j++)
+        for (int i = 0; i < R; i++) {
+          /* at fov 120 the central 90 degrees are the inner R / tan(60) = 0.577 R */
+          int border = pass == 1 && (fabsf(i + 0.5f - R / 2.0f) > 0.3f * R ||
+                                     fabsf(j + 0.5f - R / 2.0f) > 0.3f * R);
+          for (int c = 0; c < 3; c++) px[(j * R + i) * 3 + c] = border ? 0.5f : col[f][c];
+        }
+      snprintf(face[f], sizeof face[f], "%s", tu_temp_path(".ppm"));
+      write_ppm(face[f], R, R, px);
+    }
+    snprintf(env, sizeof env, "%s", tu_temp_path(".env"));
+    render_textures *t = make_textures();
+    ri_arg a[11] = {S(face[0]), S(face[1]), S(face[2]), S(face[3]), S(face[4]), S(face[5]),
+                    S(env), F(fovs[pass]), S("box"), F(1), F(1)};
+    ri_call c = call(GOBO_REQ_MakeCubeFaceEnvironment, a, 11);
+    assert_int_equal(render_make(t, &c), 0);
+    slvm_texopts o = defaults();
+    for (int f = 0; f < 6; f++) {
+      float d[3] = {axis[f][0], axis[f][1], axis[f][2]}, out[3];
+      const float *dir[4] = {d, d, d, d};
+      assert_int_equal(render_environment_lookup(t, env, 3, &o, 1, NULL, dir, out), 0);
+      for (int k = 0; k < 3; k++) assert_float_equal(out[k], col[f][k], 0.02);
+      /* 40 degrees off the axis is still on the face, not on the cut border */
+      float e[3] = {axis[f][0], axis[f][1], axis[f][2]};
+      e[(f / 2 + 1) % 3] = 0.84f; /* tan(40) */
+      const float *dir2[4] = {e, e, e, e};
+      assert_int_equal(render_environment_lookup(t, env, 3, &o, 1, NULL, dir2, out), 0);
+      for (int k = 0; k < 3; k++) assert_float_equal(out[k], col[f][k], 0.02);
+    }
+    assert_int_equal(nerrors, 0);
+    /* a face narrower than 90 degrees cannot make a cube */
+    a[7] = F(60);
+    assert_int_not_equal(render_make(t, &c), 0);
+    assert_non_null(strstr(last_error, "fov"));
+    render_textures_destroy(t);
+  }
+}
+
+/* Orientation within the faces: px and py in four quadrants, R = right, G = bottom. */
+static void test_cube_orientation(void **state)
+{
+  (void)state;
+  enum { R = 16 };
+  char face[6][4096], env[4096];
+  float px[R * R * 3];
+  for (int f = 0; f < 6; f++) {
+    for (int j = 0; j < R; j++)
+      for (int i = 0; i < R; i++) {
+        px[(j * R + i) * 3 + 0] = i >= R / 2;
+        px[(j * R + i) * 3 + 1] = j >= R / 2;
+        px[(j * R + i) * 3 + 2] = 0;
+      }
+    snprintf(face[f], sizeof face[f], "%s", tu_temp_path(".ppm"));
+    write_ppm(face[f], R, R, px);
+  }
+  snprintf(env, sizeof env, "%s", tu_temp_path(".env"));
+  render_textures *t = make_textures();
+  ri_arg a[11] = {S(face[0]), S(face[1]), S(face[2]), S(face[3]), S(face[4]), S(face[5]),
+                  S(env), F(90), S("box"), F(1), F(1)};
+  ri_call c = call(GOBO_REQ_MakeCubeFaceEnvironment, a, 11);
+  assert_int_equal(render_make(t, &c), 0);
+  /* px looks down +x: right is -z, down is -y; py looks down +y: right +x, down +z;
+     nz looks down -z: right -x, down -y */
+  static const struct { float d[3]; float r, g; } probe[] = {
+      {{1, 0.5f, -0.5f}, 1, 0}, {{1, -0.5f, 0.5f}, 0, 1},
+      {{0.5f, 1, 0.5f}, 1, 1},  {{-0.5f, 1, -0.5f}, 0, 0},
+      {{-0.5f, -0.5f, -1}, 1, 1},
+  };
+  slvm_texopts o = defaults();
+  for (size_t k = 0; k < sizeof probe / sizeof probe[0]; k++) {
+    float d[3] = {probe[k].d[0], probe[k].d[1], probe[k].d[2]}, out[3];
+    const float *dir[4] = {d, d, d, d};
+    assert_int_equal(render_environment_lookup(t, env, 3, &o, 1, NULL, dir, out), 0);
+    assert_float_equal(out[0], probe[k].r, 0.02);
+    assert_float_equal(out[1], probe[k].g, 0.02);
+  }
+  render_textures_destroy(t);
+}
+
 /* ---- shadows -------------------------------------------------------------------------- */
 
 /* A zfile (zfile.h) of w x h depths with matrices NP and Nl. */
@@ -526,6 +621,8 @@ int main(void)
       cmocka_unit_test(test_wrap_modes),
       cmocka_unit_test(test_channels_and_search_path),
       cmocka_unit_test(test_latlong_axes),
+      cmocka_unit_test(test_cube_faces),
+      cmocka_unit_test(test_cube_orientation),
       cmocka_unit_test(test_shadow_occluder),
       cmocka_unit_test(test_shadow_drivers),
       cmocka_unit_test(test_missing),
