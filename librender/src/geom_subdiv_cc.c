@@ -445,29 +445,50 @@ static int first_corner(const sd_mesh *m, int f)
   return best;
 }
 
-/* The 16 points of quad f when its limit surface is one B-spline patch; 1, or 0. */
+/* How a corner of a face can sit in a B-spline patch: smooth interior of valence 4, on a
+   boundary with 3 edges (the boundary ones sharp, the third smooth), or a corner of a
+   boundary (2 edges, 1 face, a sharp corner).  -1: none of these. */
+enum { CORNER_INTERIOR, CORNER_BOUNDARY, CORNER_CORNER };
+static int corner_kind(const sd_mesh *m, int v)
+{
+  int ne = m->vestart[v + 1] - m->vestart[v], nf = m->vfstart[v + 1] - m->vfstart[v];
+  for (int j = m->vestart[v]; j < m->vestart[v + 1]; j++) {
+    int e = m->vedge[j];
+    if (m->enf[e] > 2 || (m->enf[e] == 2 && m->esharp[e] > 0))
+      return -1;
+  }
+  for (int j = m->vfstart[v]; j < m->vfstart[v + 1]; j++)
+    if (face_n(m, m->vface[j]) != 4)
+      return -1;
+  if (ne == 4 && nf == 4 && m->vsharp[v] == 0)
+    return CORNER_INTERIOR;
+  if (ne == 3 && nf == 2 && m->vsharp[v] == 0)
+    return CORNER_BOUNDARY;
+  if (ne == 2 && nf == 1 && m->vsharp[v] >= SHARP_INF)
+    return CORNER_CORNER;
+  return -1;
+}
+
+/* The 16 points (row j = v, column i = u) of quad f when its limit surface is one B-spline
+   patch: mesh vertices, or -1 beyond a boundary.  1, or 0.
+   Beyond a boundary edge the row is the mirror image of the row inside (2 b - i): with it
+   the B-spline rules become the crease rules on the boundary row (vertex (1 6 1)/8 along
+   it, edge points at midpoints) and a corner of two boundaries stays put, so the patch
+   is exact there too. */
 static int regular_grid(const sd_mesh *m, int f, int g[16])
 {
   if (face_n(m, f) != 4)
     return 0;
   int base = m->fstart[f], k0 = first_corner(m, f), c[4];
-  for (int i = 0; i < 4; i++)
-    c[i] = m->fv[base + (k0 + i) % 4];
   for (int i = 0; i < 4; i++) {
-    int v = c[i];
-    if (m->vsharp[v] > 0 || m->vestart[v + 1] - m->vestart[v] != 4 ||
-        m->vfstart[v + 1] - m->vfstart[v] != 4)
+    c[i] = m->fv[base + (k0 + i) % 4];
+    if (corner_kind(m, c[i]) < 0)
       return 0;
-    for (int j = m->vestart[v]; j < m->vestart[v + 1]; j++)
-      if (m->esharp[m->vedge[j]] > 0 || m->enf[m->vedge[j]] != 2)
-        return 0;
-    for (int j = m->vfstart[v]; j < m->vfstart[v + 1]; j++)
-      if (face_n(m, m->vface[j]) != 4)
-        return 0;
   }
-  /* grid (row j = v, column i = u): c0 (1,1) c1 (2,1) c2 (2,2) c3 (1,2) */
+  for (int i = 0; i < 16; i++)
+    g[i] = -1;
+  /* grid: c0 (1,1) c1 (2,1) c2 (2,2) c3 (1,2); the outward step of each corner */
   static const int at[4][2] = {{1, 1}, {2, 1}, {2, 2}, {1, 2}};
-  /* the outward step of each corner along u and v */
   static const int du[4] = {-1, 1, 1, -1}, dv[4] = {-1, -1, 1, 1};
   for (int i = 0; i < 4; i++)
     g[at[i][1] * 4 + at[i][0]] = c[i];
@@ -483,14 +504,14 @@ static int regular_grid(const sd_mesh *m, int f, int g[16])
       return 0;
     int fu = across(m, ev, f); /* across the edge along v: holds the next point in u */
     int fv = across(m, eu, f);
-    if (fu < 0 || fv < 0)
-      return 0;
-    int pu = next_to(m, fu, v, nv_), pv = next_to(m, fv, v, nu_);
     int x = at[i][0], y = at[i][1];
-    g[y * 4 + x + du[i]] = pu;
-    g[(y + dv[i]) * 4 + x] = pv;
-    /* the diagonal: the fourth face around v */
-    int d = -1;
+    if (fu >= 0)
+      g[y * 4 + x + du[i]] = next_to(m, fu, v, nv_);
+    if (fv >= 0)
+      g[(y + dv[i]) * 4 + x] = next_to(m, fv, v, nu_);
+    if (fu < 0 || fv < 0)
+      continue;
+    int d = -1; /* the diagonal: in the fourth face around v */
     for (int j = m->vfstart[v]; j < m->vfstart[v + 1]; j++) {
       int h = m->vface[j];
       if (h != f && h != fu && h != fv)
@@ -501,7 +522,54 @@ static int regular_grid(const sd_mesh *m, int f, int g[16])
     int kd = corner_of(m, d, v);
     g[(y + dv[i]) * 4 + x + du[i]] = m->fv[m->fstart[d] + (kd + 2) % 4];
   }
+  /* a missing point must lie in a whole missing outer row or column */
+  int rowmiss[4] = {0}, colmiss[4] = {0};
+  for (int j = 0; j < 4; j++)
+    for (int i = 0; i < 4; i++)
+      if (g[j * 4 + i] < 0) {
+        if (j == 1 || j == 2) {
+          if (i == 1 || i == 2)
+            return 0;
+          colmiss[i] = 1;
+        } else if (i == 1 || i == 2)
+          rowmiss[j] = 1;
+      }
+  for (int j = 0; j < 4; j++)
+    for (int i = 0; i < 4; i++)
+      if (g[j * 4 + i] < 0 && !rowmiss[j] && !colmiss[i])
+        return 0;
   return 1;
+}
+
+/* The patch's 16 control points into out (16 x dim): grid points, mirrored beyond
+   boundaries (columns first, then rows, which makes a corner's diagonal 4c - 2a - 2b + d). */
+static void grid_points(const sd_mesh *m, const int g[16], float *out)
+{
+  int dim = m->dim;
+  for (int q = 0; q < 16; q++)
+    if (g[q] >= 0)
+      memcpy(out + (size_t)q * dim, m->vd + (size_t)g[q] * dim, sizeof(float) * (size_t)dim);
+  for (int j = 1; j <= 2; j++)
+    for (int side = 0; side < 2; side++) {
+      int i = side ? 3 : 0, in1 = side ? 2 : 1, in2 = side ? 1 : 2;
+      if (g[j * 4 + i] >= 0)
+        continue;
+      float *o = out + (size_t)(j * 4 + i) * dim;
+      const float *a = out + (size_t)(j * 4 + in1) * dim, *b = out + (size_t)(j * 4 + in2) * dim;
+      for (int k = 0; k < dim; k++)
+        o[k] = 2 * a[k] - b[k];
+    }
+  for (int side = 0; side < 2; side++) {
+    int j = side ? 3 : 0, in1 = side ? 2 : 1, in2 = side ? 1 : 2;
+    for (int i = 0; i < 4; i++) {
+      if (g[j * 4 + i] >= 0)
+        continue;
+      float *o = out + (size_t)(j * 4 + i) * dim;
+      const float *a = out + (size_t)(in1 * 4 + i) * dim, *b = out + (size_t)(in2 * 4 + i) * dim;
+      for (int k = 0; k < dim; k++)
+        o[k] = 2 * a[k] - b[k];
+    }
+  }
 }
 
 /* The limit position of vertex v (all faces around it quads). */
@@ -591,15 +659,26 @@ static int emit(sd_emit *em, const sd_mesh *m, int f, int deg, const float *vd, 
 static int sd_emit_level(sd_emit *em, sd_mesh *m, int level, int last)
 {
   float *lim = malloc(sizeof(float) * 4 * ((size_t)m->dim + 1));
-  if (!lim)
+  float *pts16 = malloc(sizeof(float) * 16 * ((size_t)m->dim + 1));
+  if (!lim || !pts16) {
+    free(lim), free(pts16);
     return -1;
+  }
   int err = 0;
   for (int f = 0; f < m->nf && !err; f++) {
     if (!m->flive[f])
       continue;
     int grid[16];
     if ((level > 0 || face_n(m, f) == 4) && regular_grid(m, f, grid)) {
-      err = emit(em, m, f, 3, m->vd, grid);
+      int ghosts = 0;
+      for (int q = 0; q < 16; q++)
+        ghosts |= grid[q] < 0;
+      if (ghosts) {
+        static const int seq[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+        grid_points(m, grid, pts16);
+        err = emit(em, m, f, 3, pts16, seq);
+      } else
+        err = emit(em, m, f, 3, m->vd, grid);
       m->flive[f] = 0;
     } else if (last && face_n(m, f) == 4) {
       int k0 = first_corner(m, f), base = m->fstart[f];
@@ -611,7 +690,7 @@ static int sd_emit_level(sd_emit *em, sd_mesh *m, int level, int last)
       m->flive[f] = 0;
     }
   }
-  free(lim);
+  free(lim), free(pts16);
   return err;
 }
 

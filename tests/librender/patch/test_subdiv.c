@@ -201,6 +201,49 @@ static void test_interpolate_boundary(void **state)
   fake_end();
 }
 
+/* A 4 x 4 grid with interpolateboundary: every face is one piece (boundary rows mirrored),
+   x and y are reproduced exactly, a boundary vertex's limit is (a + 4 v + b) / 6 along the
+   boundary and the corners stay put. */
+static void test_boundary_patches(void **state)
+{
+  (void)state;
+  fake_begin();
+  float z[16];
+  char rib[4096];
+  int n = snprintf(rib, sizeof rib, "SubdivisionMesh \"catmull-clark\" [4 4 4 4 4 4 4 4 4] [");
+  for (int j = 0; j < 3; j++)
+    for (int i = 0; i < 3; i++)
+      n += snprintf(rib + n, sizeof rib - n, "%d %d %d %d ", j * 4 + i, j * 4 + i + 1,
+                    (j + 1) * 4 + i + 1, (j + 1) * 4 + i);
+  n += snprintf(rib + n, sizeof rib - n, "] [\"interpolateboundary\"] [0 0] [] [] \"P\" [");
+  for (int v = 0; v < 16; v++) {
+    z[v] = (float)((v * 7 % 5) - 2) / 4.0f;
+    n += snprintf(rib + n, sizeof rib - n, "%d %d %.9g ", v % 4, v / 4, (double)z[v]);
+  }
+  snprintf(rib + n, sizeof rib - n, "]\n");
+  fake_rib(rib);
+  assert_int_equal(fake.nri + fake.nerrors, 0);
+  assert_int_equal(fake.npieces, 9);
+  for (int q = 0; q < 9; q++) {
+    int fi = fake.pieces[q].face % 3, fj = fake.pieces[q].face / 3;
+    for (int a = 0; a <= 4; a++) {
+      float P[3];
+      fake_eval(q, a / 4.0f, 1 - a / 4.0f, P);
+      assert_float_equal(P[0], fi + a / 4.0, 1e-5);
+      assert_float_equal(P[1], fj + 1 - a / 4.0, 1e-5);
+    }
+  }
+  float P[3];
+  eval_at(0, 1, 0, P); /* vertex 1 on the bottom boundary */
+  assert_float_equal(P[2], (z[0] + 4 * z[1] + z[2]) / 6, 1e-6);
+  eval_at(0, 0, 0, P); /* vertex 0: a corner */
+  assert_float_equal(P[2], z[0], 1e-6);
+  eval_at(4, 0, 0, P); /* vertex 5, inside: (16 v + 4 sum e + sum d) / 36 */
+  double ref = (16 * z[5] + 4 * (z[1] + z[4] + z[6] + z[9]) + z[0] + z[2] + z[8] + z[10]) / 36;
+  assert_float_equal(P[2], ref, 1e-6);
+  fake_end();
+}
+
 /* Creases around the cube's top face: sharp (10) gives the crease's B-spline, corners at
    (a + 4 v + b) / 6 and the edge middle at (p-1 + 23 p0 + 23 p1 + p2) / 48; 0.5 lies
    between smooth and sharp.  A corner tag keeps its vertex. */
@@ -364,6 +407,7 @@ int main(void)
     cmocka_unit_test(test_cube),
     cmocka_unit_test(test_regular_grid),
     cmocka_unit_test(test_interpolate_boundary),
+    cmocka_unit_test(test_boundary_patches),
     cmocka_unit_test(test_creases),
     cmocka_unit_test(test_hole),
     cmocka_unit_test(test_ngons),
