@@ -18,6 +18,8 @@ BI_FN(bi_host_shadow);
 BI_FN(bi_host_textureinfo);
 BI_FN(bi_host_trace);
 BI_FN(bi_host_depth);
+BI_FN(bi_host_indirectdiffuse);
+BI_FN(bi_host_occlusion);
 BI_FN(bi_host_shadername);
 BI_FN(bi_host_attribute);
 BI_FN(bi_host_option);
@@ -367,6 +369,97 @@ BI_FN(bi_host_trace)
         memset(out, 0, 3 * (size_t)n * sizeof(float));
     put(ex, ret, out, 1, 3);
     free(buf);
+}
+
+/* PRMan's hemisphere gathers.  indirectdiffuse(P, N, samples, ...) is the
+   cosine-weighted mean of what trace() sees over the cone around N ("coneangle",
+   default PI/2): one host trace call per sample for the whole grid, the same
+   Hammersley directions at every point (an image that does not depend on the
+   thread count or the grid split).  Without a host trace it is black, like a
+   scene with nothing to bounce from.  occlusion() needs to know whether a ray
+   hits anything, which the host interface cannot say (trace returns a colour
+   only): it returns 0, "unoccluded", which is also what PRMan returns where no
+   geometry is visible to rays. */
+#define GATHER_PI 3.14159265358979323846   /* M_PI is not C99 */
+
+static float gather_cone(const slvm_exec *ex, const slvm_val *args, int nargs)
+{
+    float cone = (float)(GATHER_PI / 2);
+    for (int k = 3; k + 1 < nargs; k += 2)
+        if (args[k].type == SLVM_T_STRING && !strcmp(gets_(&args[k]), "coneangle") &&
+            args[k + 1].type == SLVM_T_FLOAT)
+            cone = getf(ex, &args[k + 1], 0, 0);
+    return cone < 0 ? 0 : cone > (float)(GATHER_PI / 2) ? (float)(GATHER_PI / 2) : cone;
+}
+
+/* The radical inverse of i in base 2: the second Hammersley coordinate. */
+static float radical2(unsigned i)
+{
+    i = (i << 16) | (i >> 16);
+    i = ((i & 0x55555555u) << 1) | ((i & 0xAAAAAAAAu) >> 1);
+    i = ((i & 0x33333333u) << 2) | ((i & 0xCCCCCCCCu) >> 2);
+    i = ((i & 0x0F0F0F0Fu) << 4) | ((i & 0xF0F0F0F0u) >> 4);
+    i = ((i & 0x00FF00FFu) << 8) | ((i & 0xFF00FF00u) >> 8);
+    return (float)i * 2.3283064365386963e-10f;
+}
+
+BI_FN(bi_host_indirectdiffuse)
+{
+    int n = ex->n;
+    const slvm_host *h = &ex->host;
+    float *buf = calloc(15 * (size_t)n, sizeof(float));
+    if (!buf) {
+        slvm_exec_fail(ex, "out of memory");
+        return;
+    }
+    float *acc = buf + 6 * (size_t)n, *R = buf + 9 * (size_t)n, *out = buf + 12 * (size_t)n;
+    int ns = (int)getf(ex, &args[2], 0, 0);
+    if (ns < 1)
+        ns = 1;
+    if (ns > 4096)
+        ns = 4096;
+    if (h->trace) {
+        const float *P = expand(ex, &args[0], 3, buf), *N = expand(ex, &args[1], 3, buf + 3 * (size_t)n);
+        float s2 = sinf(gather_cone(ex, args, nargs));
+        s2 *= s2;
+        for (int k = 0; k < ns; k++) {
+            float u1 = ((float)k + 0.5f) / (float)ns, u2 = radical2((unsigned)k);
+            float st = sqrtf(u1 * s2), ct = sqrtf(1 - u1 * s2);
+            float cp = cosf(2 * (float)GATHER_PI * u2), sp = sinf(2 * (float)GATHER_PI * u2);
+            for (int i = 0; i < n; i++) {
+                float nx = N[i], ny = N[n + i], nz = N[2 * n + i];
+                float len = sqrtf(nx * nx + ny * ny + nz * nz);
+                if (len > 0) {
+                    nx /= len; ny /= len; nz /= len;
+                } else {
+                    nz = 1;
+                }
+                /* a tangent frame: any unit vector perpendicular to N */
+                float tx, ty, tz;
+                if (fabsf(nx) < 0.6f) { tx = 0; ty = nz; tz = -ny; }
+                else { tx = -nz; ty = 0; tz = nx; }
+                float tl = sqrtf(tx * tx + ty * ty + tz * tz);
+                tx /= tl; ty /= tl; tz /= tl;
+                float bx = ny * tz - nz * ty, by = nz * tx - nx * tz, bz = nx * ty - ny * tx;
+                R[i] = st * (cp * tx + sp * bx) + ct * nx;
+                R[n + i] = st * (cp * ty + sp * by) + ct * ny;
+                R[2 * n + i] = st * (cp * tz + sp * bz) + ct * nz;
+            }
+            if (h->trace(h->user, n, ex->mask, P, R, out) != 0)
+                memset(out, 0, 3 * (size_t)n * sizeof(float));
+            for (size_t j = 0; j < 3 * (size_t)n; j++)
+                acc[j] += out[j] / (float)ns;
+        }
+    }
+    put(ex, ret, acc, 1, 3);
+    free(buf);
+}
+
+BI_FN(bi_host_occlusion)
+{
+    (void)args;
+    (void)nargs;
+    put_scalar(ex, ret, 0);
 }
 
 BI_FN(bi_host_depth)

@@ -651,7 +651,9 @@ static int decl_spec(parser *p, int *storage, int *output, int *ext)
     return -1;
 }
 
-/* formals = group { ';' group } [';'] ; group = decl_spec def { ',' def } */
+/* formals = group { ';' { ';' } group } [';'] ; group = decl_spec def { ',' def }
+   Extra ';' are empty groups: a macro that ends in ';' used as `ALLAOV;` (PRMan
+   accepts them). */
 static slc_var *formals(parser *p, int *count)
 {
     slc_var head = {0}, *cur = &head;
@@ -661,6 +663,8 @@ static slc_var *formals(parser *p, int *count)
         return NULL;
     }
     while (!is(p, ")") && p->t->kind != TK_EOF && !p->c->stop) {
+        if (*count > 0 && accept(p, ";"))
+            continue;
         int storage, output, ext;
         int ty = decl_spec(p, &storage, &output, &ext);
         if (ty < 0) {

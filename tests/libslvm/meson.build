@@ -63,3 +63,10 @@ test('test_builtins_vm', executable('test_builtins_vm', 'test_builtins_vm.c',
 bench_programs += [
   {'name': 'builtins', 'sources': files('bench_builtins.c'), 'dep': slvm_bi_test_dep, 'suite': 'libslvm'},
 ]
+# Host builtins (bi_host.c) from RSL through libslc and the interpreter, with a
+# host whose trace() has known integrals.
+if is_variable('libslc_dep')
+  test('test_builtins_host', executable('test_builtins_host', 'test_builtins_host.c',
+      dependencies: [libslc_dep, libslvm_dep, test_common_dep, m_dep]),
+    suite: 'libslvm', timeout: 60)
+endif

@@ -1,0 +1,147 @@
+/* Builtins answered through the host (bi_host.c), compiled from RSL by libslc
+ * and run by the interpreter over a small grid with a host whose trace() is a
+ * known function of the ray direction, so the expected values are integrals
+ * that have closed forms. */
+#include "testutil.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <slc.h>
+#include <slvm/slvm.h>
+
+#define NU 4
+#define NV 3
+#define NPTS (NU * NV)
+
+static float g_n[3 * NPTS], g_p[3 * NPTS], g_ci[3 * NPTS];
+static int g_trace_calls;
+
+/* trace: (Rz, Rz^2, 1) for unit R, whatever P is. */
+static int trace_cb(void *user, int n, const unsigned char *mask, const float *P, const float *R, float *out)
+{
+    (void)user;
+    (void)mask;
+    (void)P;
+    g_trace_calls++;
+    for (int i = 0; i < n; i++) {
+        float x = R[i], y = R[n + i], z = R[2 * n + i];
+        float len = sqrtf(x * x + y * y + z * z);
+        float c = len > 0 ? z / len : 0;
+        out[i] = c;
+        out[n + i] = c * c;
+        out[2 * n + i] = 1;
+    }
+    return 0;
+}
+
+/* Compiles src, runs it with N = normal (per point: nz = +1, or tilted), Ci read back. */
+static void run_src(const char *src, int with_trace, int tilt)
+{
+    slc_options opt;
+    memset(&opt, 0, sizeof opt);
+    opt.optimize = 1;
+    slc_result *r = slc_compile(src, strlen(src), "host_test.sl", &opt, NULL, NULL);
+    assert_non_null(r);
+    assert_int_equal(slc_result_errors(r), 0);
+    size_t len;
+    const unsigned char *slo = slc_result_slo(r, 0, &len);
+    char err[256];
+    slvm_shader *sh = slvm_load_memory(slo, len, NULL, err, sizeof err);
+    if (!sh)
+        fail_msg("load: %s", err);
+    slc_result_destroy(r);
+    slvm_instance *inst = slvm_instance_create(sh);
+    slvm_host host;
+    memset(&host, 0, sizeof host);
+    if (with_trace)
+        host.trace = trace_cb;
+    for (int k = 0; k < NPTS; k++) {
+        /* tilted normals: the gathers must work in the frame of each N */
+        float a = tilt ? 0.3f * (float)k : 0;
+        g_n[k] = sinf(a);
+        g_n[NPTS + k] = 0;
+        g_n[2 * NPTS + k] = cosf(a);
+        for (int c = 0; c < 3; c++) {
+            g_p[c * NPTS + k] = (float)(k + c);
+            g_ci[c * NPTS + k] = -1;
+        }
+    }
+    g_trace_calls = 0;
+    slvm_exec *ex = slvm_exec_create(inst, &host, NU, NV);
+    assert_non_null(ex);
+    slvm_exec_bind(ex, SLVM_G_N, g_n, 1);
+    slvm_exec_bind(ex, SLVM_G_P, g_p, 1);
+    slvm_exec_bind(ex, SLVM_G_CI, g_ci, 1);
+    if (slvm_exec_run(ex, NULL))
+        fail_msg("run: %s", slvm_exec_error(ex));
+    slvm_exec_destroy(ex);
+    slvm_instance_destroy(inst);
+    slvm_shader_destroy(sh);
+}
+
+/* Cosine-weighted hemisphere around N = +z: E[cos] = 2/3, E[cos^2] = 1/2, E[1] = 1.
+   The samples are stratified in cos^2, so the second is exact and the first
+   within a stratum's error (256 samples: ~1e-5). */
+static void test_indirectdiffuse_hemisphere(void **state)
+{
+    (void)state;
+    run_src("surface t() { Ci = indirectdiffuse(P, N, 256); }", 1, 0);
+    assert_int_equal(g_trace_calls, 256);
+    for (int k = 0; k < NPTS; k++) {
+        assert_float_equal(g_ci[k], 2.0f / 3.0f, 2e-4);
+        assert_float_equal(g_ci[NPTS + k], 0.5f, 1e-4);
+        assert_float_equal(g_ci[2 * NPTS + k], 1.0f, 1e-4);
+    }
+}
+
+/* A cone of half-angle PI/4: cos^2 is uniform on [1/2, 1] under the cosine
+   weight, mean 3/4; the mean of cos is (2/3)(1 - (1/2)^(3/2)) / (1/2). */
+static void test_indirectdiffuse_cone(void **state)
+{
+    (void)state;
+    run_src("surface t() { Ci = indirectdiffuse(P, N, 128, \"coneangle\", PI/4); }", 1, 0);
+    double mean_cos = (2.0 / 3.0) * (1.0 - pow(0.5, 1.5)) / 0.5;
+    for (int k = 0; k < NPTS; k++) {
+        assert_float_equal(g_ci[k], (float)mean_cos, 3e-4);
+        assert_float_equal(g_ci[NPTS + k], 0.75f, 1e-4);
+    }
+}
+
+/* With tilted normals the same integrals hold in N's frame: trace's z is no
+   longer the frame's axis, so only E[1] is known exactly -- and E[R.z] is
+   (2/3) Nz by symmetry of the cone around N. */
+static void test_indirectdiffuse_tilted(void **state)
+{
+    (void)state;
+    run_src("surface t() { Ci = indirectdiffuse(P, normalize(N), 512); }", 1, 1);
+    for (int k = 0; k < NPTS; k++) {
+        float nz = cosf(0.3f * (float)k);
+        assert_float_equal(g_ci[k], (2.0f / 3.0f) * nz, 3e-3);
+        assert_float_equal(g_ci[2 * NPTS + k], 1.0f, 1e-4);
+    }
+}
+
+/* Without a host trace: black, and no crash; occlusion: 0 (unoccluded). */
+static void test_no_trace_and_occlusion(void **state)
+{
+    (void)state;
+    run_src("surface t() { Ci = indirectdiffuse(P, N, 16) + color(0, occlusion(P, N, 16, \"maxdist\", 10), 0.5); }", 0, 0);
+    for (int k = 0; k < NPTS; k++) {
+        assert_float_equal(g_ci[k], 0.0f, 0);
+        assert_float_equal(g_ci[NPTS + k], 0.0f, 0);
+        assert_float_equal(g_ci[2 * NPTS + k], 0.5f, 0);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_indirectdiffuse_hemisphere),
+        cmocka_unit_test(test_indirectdiffuse_cone),
+        cmocka_unit_test(test_indirectdiffuse_tilted),
+        cmocka_unit_test(test_no_trace_and_occlusion),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
