@@ -4,16 +4,25 @@
 
 #include "prim.h"
 
+#include "texture.h"
+
 #include <ri/backend.h>
 
 /* The frame's loaded shaders, found on path (':'-separated, may be NULL) then
-   $GOBO_SHADER_PATH, ".", the installed and the build tree's standard shaders. */
+   $GOBO_SHADER_PATH, ".", the installed and the build tree's standard shaders (DSO
+   shadeops on the same path).  opt (kept: the frame's AOV names, camera options for option(), messages) must outlive
+   s.  Destroy s after every render_shade_thread made for it. */
 typedef struct render_shaders render_shaders;
 render_shaders *render_shaders_create(const char *path, const render_options *opt);
 void render_shaders_destroy(render_shaders *s);
+/* The frame's texture system for texture() / environment() / shadow() / textureinfo()
+   (NULL: none, lookups give 0 / fill); set it before shading. */
+void render_shaders_textures(render_shaders *s, render_textures *t);
 
-/* One primitive's surface shader with its lights, from the state snapshot; NULL when it
-   has no surface shader that loads (the headlight shades). */
+/* The old path (prim.c's render_prim_env.shade, one thread): a thin wrapper over the
+   material API below.  One primitive's surface shader with its lights, from the state
+   snapshot; NULL when it has no surface shader that loads (the headlight shades).
+   Displacement cannot run here (prim.c keeps its own P); atmosphere does. */
 typedef struct render_surface render_surface;
 render_surface *render_surface_begin(render_shaders *s, const ri_state *st,
                                      const render_camera *cam, const double obj_to_cam[4][4],
@@ -22,40 +31,101 @@ render_surface *render_surface_begin(render_shaders *s, const ri_state *st,
 int render_surface_shade(void *ctx, render_shade_grid *g);
 void render_surface_end(render_surface *r);
 
-/* ---- The shading contract the new pipeline uses (render-shade session implements it;
- * the render_surface_* calls above go once the pipeline has moved). ----
+/* ---- The material API: what the pipeline fills and calls ----
  *
  * A render_material is the shading of one attribute snapshot: its displacement, surface,
- * atmosphere (and interior/exterior) instances with the lights on, made once per distinct
- * ri_state pointer and cached by the render_shaders until it is destroyed.  The pipeline
- * asks what to compute, fills a render_shade_grid with exactly that, and runs it.  Each
- * rendering thread has one render_shade_thread (slvm_exec buffers reused across grids).
+ * atmosphere, interior and exterior instances with the lights on.  Instances are made
+ * once per ri_shader (so 10,000 spheres under one Surface share one), materials once per
+ * snapshot pointer; both live until render_shaders_destroy.
  *
- * The grid's globals are SoA in camera space (component c of point i at [c n + i]); the
- * pipeline fills those in render_material_needs (bits 1u << SLVM_G_*; P, Ng and the
- * surface's dPdu/dPdv are always there), and for every name render_material_var asks for,
- * the primitive variable interpolated to the grid (pv_data, SoA too). */
+ * Per frame:
+ *   s = render_shaders_create(searchpath, &opt);  render_shaders_textures(s, tex);
+ *   per rendering thread: t = render_shade_thread_create(s)
+ *   per primitive (anywhere, but see render_material_get on references):
+ *     m = render_material_get(s, state, cam)
+ *     need = render_material_needs(m);  for each primitive variable pv of the request:
+ *       if (render_material_var(m, pv->name)) interpolate it onto the grids
+ *     if (render_material_displaces(m))
+ *       pad the bound by render_material_displacement_bound(m, obj_to_cam)
+ *   per grid (in a thread t):
+ *     fill g (below), render_material_displace(m, t, g) [re-bound, cull, ...],
+ *     render_material_shade(m, t, g)  -> g->Ci, g->Oi, g->aov[]
+ *   at the end: render_shade_thread_destroy(t) for each, then render_shaders_destroy(s).
+ *   Imager: render_shaders_imager(s, ...) once, render_shaders_imager_run on the pixels.
+ *
+ * Filling the render_shade_grid (prim.h) for m:
+ *   nu, nv, n = nu nv; every global array is SoA (component c of point i at [c n + i]),
+ *   camera space.  Always: P, Ng, dPdu, dPdv (Ng = the pipeline's geometric normal, its
+ *   orientation already applied), and Ci, Oi allocated (3n, outputs).  Fill each other
+ *   array whose bit (1u << SLVM_G_x) is in render_material_needs: N, I (= P - E, not
+ *   normalised; (0,0,1) directions under orthographic projection), Cs, Os, u, v, du, dv, s,
+ *   t; the others may be NULL.  E: 3 floats, the eye (0,0,0), or NULL.  time: the shutter
+ *   time shaded at.  obj_to_cam: the primitive's object -> camera at that time ("object"
+ *   space; NULL: the snapshot's CTM).  npv / pv_name / pv_ncomp / pv_data: the primitive
+ *   variables render_material_var asked for, interpolated to the grid (pv_ncomp floats per
+ *   point, SoA; a variable whose size differs from the shader parameter's is ignored).
+ *   aov[k]: opt.aov_size[k] x n floats for each output variable the frame wants (NULL:
+ *   not wanted).  sides: Sides (1 or 2).  Globals not in needs are never read.
+ *
+ * Threads: render_material_get, _needs, _var, _displaces and _displacement_bound may be
+ * called from any thread; a render_shade_thread is used by one thread at a time, and
+ * displace and shade of one grid must use the same one (the surface reads the
+ * displacement shader's outputs through message passing). */
 typedef struct render_material render_material;
 typedef struct render_shade_thread render_shade_thread;
 
-/* The material of snapshot st for primitives with object-to-camera obj_to_cam (the
-   snapshot's CTM x world-to-camera); never NULL for a valid st (no surface shader: the
-   headlight).  Thread-safe. */
+/* The material of snapshot st (cached by the pointer); NULL only without memory (no
+   surface shader, or one that does not load: the headlight shades).  cam: the frame's
+   camera (the first call's is kept: "world", "screen", "NDC", "raster" spaces, options).
+   It takes a reference to st (released by render_shaders_destroy): as any
+   ri_state_ref, it must not run while another thread refs or unrefs the same snapshot,
+   so call it where the pipeline handles snapshots (e.g. when it makes the geom). */
 render_material *render_material_get(render_shaders *s, const ri_state *st,
                                      const render_camera *cam);
+/* The globals to fill: bits 1u << SLVM_G_* (slvm/slo.h).  Only what a shader reads (and
+   what the headlight or the lights need), so a matte sphere gets no s, t, u, v. */
 uint32_t render_material_needs(const render_material *m);
 /* 1 when some shader of m takes a parameter called name (a primitive variable to bind). */
 int render_material_var(const render_material *m, const char *name);
-/* Displacement: 0 when there is none, else the camera-space distance a grid may move
-   (Attribute "displacementbound" "sphere", in its "coordinatesystem"). */
+/* 1 when m has a displacement shader that loads. */
 int render_material_displaces(const render_material *m);
+/* The camera-space distance a point may move: Attribute "displacementbound" "sphere" r
+   in its "coordinatesystem" (default "object", measured with obj_to_cam, or the
+   snapshot's CTM when NULL), scaled by that space's largest stretch to camera space;
+   0 without a displacement shader or a bound. */
 float render_material_displacement_bound(const render_material *m, const double obj_to_cam[4][4]);
-/* Runs the displacement shader (P and N change; the pipeline re-bounds after). */
+/* Runs the displacement shader over g: P and N change in place; Ng is recomputed from
+   the displaced P with central differences (one-sided at the edges), scaled per point
+   as g's Ng was to the same differences of the old P, so orientation and length follow
+   the pipeline's convention.  dPdu, dPdv are left as they were.  0; -1 when it failed
+   (reported once; P is restored). */
 int render_material_displace(render_material *m, render_shade_thread *t, render_shade_grid *g);
-/* Runs surface (lights on), then atmosphere: fills Ci, Oi and the grid's AOVs. */
+/* Runs the surface shader with the lights on (Ci, Oi start as Cs, Os when it does not
+   set them), then the atmosphere (Ci, Oi in and out; interior and exterior only matter
+   to traced rays, which there are none of), then fills g->aov[k]: the output parameter
+   called opt.aov_name[k] of the atmosphere, surface or displacement (in that order),
+   else the global of that name, else 0.  No surface shader: Ci = Os Cs |N.I|, Oi = Os.
+   0; -1 when a shader failed (reported once per material; Ci, Oi then hold the
+   headlight, so the grid can still be used). */
 int render_material_shade(render_material *m, render_shade_thread *t, render_shade_grid *g);
 
+/* One per rendering thread: its slvm_execs (one per shader instance, remade when the
+   grid size changes). */
 render_shade_thread *render_shade_thread_create(render_shaders *s);
-void render_shade_thread_destroy(render_shade_thread *t);
+void render_shade_thread_destroy(render_shade_thread *t); /* accepts NULL */
+
+/* The frame's Imager (the RiImager call's name and parameters; NULL or "null": none):
+   loaded and set now, parameters copied.  0, or -1 when it does not load (reported). */
+int render_shaders_imager(render_shaders *s, const char *name, int nparams,
+                          const ri_param *params);
+int render_shaders_has_imager(const render_shaders *s);
+/* Runs the imager over w x h filtered, exposed pixels (nch >= 4 floats each: r g b a
+   ..., rows of w) whose top-left pixel is raster pixel (x0, y0): P = the pixel centre
+   (x0 + i + 0.5, y0 + j + 0.5, 0) in raster space, Ci = rgb, Oi = alpha = a.  Writes Ci
+   back to rgb and the mean of Oi to a (the other channels stay).  Call it after the
+   Exposure and before quantizing (the spec's order).  Thread-safe (each call has its own
+   exec).  0 (also with no imager), or -1. */
+int render_shaders_imager_run(render_shaders *s, int x0, int y0, int w, int h, int nch,
+                              float *px);
 
 #endif
