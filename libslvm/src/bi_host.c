@@ -20,6 +20,7 @@ BI_FN(bi_host_trace);
 BI_FN(bi_host_depth);
 BI_FN(bi_host_indirectdiffuse);
 BI_FN(bi_host_occlusion);
+BI_FN(bi_host_pointcloud);
 BI_FN(bi_host_shadername);
 BI_FN(bi_host_attribute);
 BI_FN(bi_host_option);
@@ -453,6 +454,17 @@ BI_FN(bi_host_indirectdiffuse)
     }
     put(ex, ret, acc, 1, 3);
     free(buf);
+}
+
+/* bake3d / texture3d: point clouds are not supported.  Both answer 0, and
+   texture3d leaves its "name", output pairs as they were: what PRMan does when
+   the point cloud file is missing, so a shader that checks the result falls
+   back as its author meant. */
+BI_FN(bi_host_pointcloud)
+{
+    (void)args;
+    (void)nargs;
+    put_scalar(ex, ret, 0);
 }
 
 BI_FN(bi_host_occlusion)

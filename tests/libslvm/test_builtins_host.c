@@ -135,6 +135,22 @@ static void test_no_trace_and_occlusion(void **state)
     }
 }
 
+/* Point clouds are not supported: bake3d and texture3d answer 0 (as PRMan
+   for a missing file) and texture3d leaves its output where it was. */
+static void test_pointclouds(void **state)
+{
+    (void)state;
+    run_src("surface t() { color rad = color(0.25, 0.5, 0.75);\n"
+            "  float b = bake3d(\"x.ptc\", \"\", P, N, \"_radiosity\", Cs);\n"
+            "  float r = texture3d(\"x.ptc\", P, N, \"_radiosity\", rad);\n"
+            "  Ci = rad + color(b + r); }", 0, 0);
+    for (int k = 0; k < NPTS; k++) {
+        assert_float_equal(g_ci[k], 0.25f, 0);
+        assert_float_equal(g_ci[NPTS + k], 0.5f, 0);
+        assert_float_equal(g_ci[2 * NPTS + k], 0.75f, 0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -142,6 +158,7 @@ int main(void)
         cmocka_unit_test(test_indirectdiffuse_cone),
         cmocka_unit_test(test_indirectdiffuse_tilted),
         cmocka_unit_test(test_no_trace_and_occlusion),
+        cmocka_unit_test(test_pointclouds),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

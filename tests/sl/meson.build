@@ -60,7 +60,7 @@ sl_tests = {
     'builtin_names_as_variables', 'builtins_broad', 'casts_with_spaces', 'comments_strings',
     'control_flow', 'dot_cross_precedence', 'formals_empty_groups', 'formals_grammar', 'function_forms',
     'functions_nested_output', 'gather_parse', 'illuminance_forms', 'illuminate_forms',
-    'message_passing', 'message_passing_light', 'preprocessor', 'prman_gathers', 'return_type_polymorphism',
+    'message_passing', 'message_passing_light', 'preprocessor', 'prman_gathers', 'prman_pointclouds', 'return_type_polymorphism',
     'solar_forms', 'texture_channels', 'tricky01_dot_loose_spacing',
     'tricky02_cross_parenthesised', 'tricky03_cast_binds_primary', 'tricky04_nested_casts',
     'tricky05_channel_on_variable', 'tricky06_ternary_typed_texture',
