@@ -1,14 +1,18 @@
-/* app.c — the session both front ends drive: re-dice and re-shade (grids
- * diced and shaded by one worker thread per core), hot reload with the last
- * good shader kept, the file watch. */
+/* app.c — the session both front ends drive: a re-shade is one frame
+ * through libri's "render" backend with librender's grid sink (sink_only:
+ * nothing is sampled), the shaded grids collected into a pv_mesh for GL;
+ * hot reload with the last good shader kept; the file watch.
+ */
 #include "pv_int.h"
 
-#include <pthread.h>
+#include <render.h>
+#include <ri.h>
+
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
-#include <unistd.h>
 
 double pv_now_ms(void)
 {
@@ -17,91 +21,221 @@ double pv_now_ms(void)
     return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
 }
 
-/* Workers take grids in turn: dice it, shade it (REYES order, grid by grid). */
-typedef struct job {
-    pv_app *app;
-    pthread_mutex_t lock;
-    int next;        /* next grid to take */
-    int failed;
-    char err[1024];
-} job;
+/* ---- the mesh ------------------------------------------------------------------ */
 
-typedef struct worker_arg {
-    job *j;
-    int id;
-} worker_arg;
-
-static void *work(void *p)
+void pv_mesh_init(pv_mesh *m)
 {
-    worker_arg *wa = p;
-    job *j = wa->j;
-    pv_dice *d = &j->app->dice;
-    char err[1024];
-    for (;;) {
-        pthread_mutex_lock(&j->lock);
-        int i = j->failed ? d->ngrids : j->next++;
-        pthread_mutex_unlock(&j->lock);
-        if (i >= d->ngrids)
-            break;
-        pv_dice_grid(d, i);
-        if (pv_shader_shade_grid(j->app->shader, wa->id, &d->grids[i], err, sizeof err) < 0) {
-            pthread_mutex_lock(&j->lock);
-            if (!j->failed)
-                snprintf(j->err, sizeof j->err, "%s", err);
-            j->failed = 1;
-            pthread_mutex_unlock(&j->lock);
-        }
-    }
-    return NULL;
+    memset(m, 0, sizeof *m);
+    m->lock_ready = pthread_mutex_init(&m->lock, NULL) == 0;
+    for (int i = 0; i < 4; i++)
+        m->world_to_camera[5 * i] = 1;
 }
 
-static int nworkers(const pv_app *app)
+void pv_mesh_free(pv_mesh *m)
 {
-    long n = app->threads > 0 ? app->threads : sysconf(_SC_NPROCESSORS_ONLN);
-    return n < 1 ? 1 : n > PV_MAX_WORKERS ? PV_MAX_WORKERS : (int)n;
+    for (int i = 0; i < m->cap; i++) {
+        free(m->g[i].P);
+        free(m->g[i].C);
+    }
+    free(m->g);
+    if (m->lock_ready)
+        pthread_mutex_destroy(&m->lock);
+    memset(m, 0, sizeof *m);
+}
+
+void pv_mesh_clear(pv_mesh *m)
+{
+    m->n = 0;
+    m->points = 0;
+    m->zmin = 1e30f;
+    m->zmax = 0;
+    m->failed = 0;
+}
+
+/* librender's grid sink: called from its rendering threads, so the copy is
+   made under the mesh's lock (a copy is cheap next to shading the grid). */
+static void sink(void *user, const render_grid *g)
+{
+    pv_mesh *m = user;
+    size_t n = (size_t)g->nu * (size_t)g->nv;
+    pthread_mutex_lock(&m->lock);
+    if (m->n == m->cap) {
+        int cap = m->cap ? 2 * m->cap : 64;
+        pv_mgrid *ng = realloc(m->g, sizeof *ng * (size_t)cap);
+        if (!ng) {
+            m->failed = 1;
+            pthread_mutex_unlock(&m->lock);
+            return;
+        }
+        memset(ng + m->cap, 0, sizeof *ng * (size_t)(cap - m->cap));
+        m->g = ng;
+        m->cap = cap;
+    }
+    pv_mgrid *d = &m->g[m->n];
+    if (d->cap < n) {
+        float *P = realloc(d->P, sizeof(float) * 3 * n);
+        if (P)
+            d->P = P;
+        float *C = P ? realloc(d->C, sizeof(float) * 4 * n) : NULL;
+        if (!C) {
+            m->failed = 1;
+            pthread_mutex_unlock(&m->lock);
+            return;
+        }
+        d->C = C;
+        d->cap = n;
+    }
+    d->nu = g->nu;
+    d->nv = g->nv;
+    memcpy(d->P, g->P, sizeof(float) * 3 * n);
+    for (size_t i = 0; i < n; i++) {
+        float a = g->Oi ? (g->Oi[3 * i] + g->Oi[3 * i + 1] + g->Oi[3 * i + 2]) / 3 : 1;
+        for (int c = 0; c < 3; c++) {
+            /* Exposure 1 1 and Quantize's clamp, as rendrib's defaults */
+            float v = g->Ci[3 * i + c];
+            d->C[4 * i + c] = v < 0 ? 0 : v > 1 ? 1 : v;
+        }
+        d->C[4 * i + 3] = a < 0 ? 0 : a > 1 ? 1 : a;
+        float z = g->P[3 * i + 2];
+        if (z < m->zmin)
+            m->zmin = z;
+        if (z > m->zmax)
+            m->zmax = z;
+    }
+    m->n++;
+    m->points += (long)n;
+    pthread_mutex_unlock(&m->lock);
+}
+
+/* ---- a frame through librender ------------------------------------------------ */
+
+/* GL's projection from librender's own camera for what was issued. */
+static int view_of(const pv_frame *f, const pv_proj *pj, pv_view *v, char *err, size_t errlen)
+{
+    render_options o;
+    render_options_init(&o);
+    o.xres = f->cam.width;
+    o.yres = f->cam.height;
+    o.projection = pj->perspective ? RENDER_PROJ_PERSPECTIVE : RENDER_PROJ_ORTHOGRAPHIC;
+    o.fov = pj->fov;
+    o.frame_aspect = pj->frame_aspect;
+    o.screen_set = pj->screen_set;
+    memcpy(o.screen, pj->screen, sizeof o.screen);
+    render_camera cam;
+    int rc = render_camera_init(&cam, &o);
+    render_options_finish(&o);
+    if (rc) {
+        snprintf(err, errlen, "the scene's camera is inconsistent");
+        return -1;
+    }
+    v->width = f->cam.width;
+    v->height = f->cam.height;
+    memcpy(v->cam_to_screen, cam.cam_to_screen, sizeof v->cam_to_screen);
+    memcpy(v->screen, cam.screen, sizeof v->screen);
+    v->perspective = pj->perspective;
+    return 0;
+}
+
+int pv_frame_render(const pv_frame *f, pv_mesh *mesh, pv_view *view, char *err, size_t errlen)
+{
+    if (!mesh->lock_ready) {
+        snprintf(err, errlen, "the mesh's lock could not be made");
+        return -1;
+    }
+    pv_mesh_clear(mesh);
+    render_settings rs;
+    memset(&rs, 0, sizeof rs);
+    rs.threads = f->threads;
+    rs.grid_sink = sink;
+    rs.grid_sink_user = mesh;
+    rs.sink_only = 1;
+    render_backend_configure(&rs);
+    pv_proj pj;
+    RiBegin((RtToken)"render");
+    int rc = pv_frame_issue(f, 0, NULL, &pj, err, errlen);
+    RiEnd();
+    render_backend_configure(NULL);
+    if (rc < 0)
+        return -1;
+    if (mesh->failed) {
+        snprintf(err, errlen, "out of memory collecting the shaded grids");
+        return -1;
+    }
+    memcpy(mesh->world_to_camera, pj.world_to_camera, sizeof mesh->world_to_camera);
+    return view_of(f, &pj, view, err, errlen);
+}
+
+/* ---- the session ---------------------------------------------------------------- */
+
+void pv_app_init(pv_app *app)
+{
+    memset(app, 0, sizeof *app);
+    app->object = PV_SPHERE;
+    app->shading_rate = 1;
+    app->bg[0] = 0.18f;
+    app->bg[1] = 0.18f;
+    app->bg[2] = 0.2f;
+    pv_mesh_init(&app->mesh);
+    pv_camera_init(&app->cam, 512, 512);
+}
+
+void pv_app_finish(pv_app *app)
+{
+    pv_mesh_free(&app->mesh);
+    pv_shader_destroy(app->shader);
+    app->shader = NULL;
+}
+
+void pv_app_check_frame(pv_app *app, const pv_frame *f, const pv_mesh *m)
+{
+    app->note[0] = '\0';
+    if (f->object == PV_TEAPOT && m->n == 0)
+        snprintf(app->note, sizeof app->note,
+                 "the renderer drew nothing for Geometry \"teapot\": this librender does not "
+                 "have the teapot yet (try --object sphere)");
 }
 
 int pv_app_shade(pv_app *app, float rate)
 {
     double t0 = pv_now_ms();
-    if (pv_dice_plan(&app->dice, app->object, &app->cam, rate) < 0) {
-        snprintf(app->error, sizeof app->error, "out of memory dicing the %s",
-                 pv_object_name(app->object));
+    pv_frame f;
+    char err[sizeof app->error];
+    if (pv_frame_snapshot(&f, app, rate) < 0) {
+        snprintf(app->error, sizeof app->error, "out of memory");
         return -1;
     }
-    app->dice_ms = pv_now_ms() - t0;
-    int nw = nworkers(app);
-    job j;
-    memset(&j, 0, sizeof j);
-    j.app = app;
-    if (pv_shader_prepare(app->shader, &app->dice, nw, j.err, sizeof j.err) < 0) {
-        snprintf(app->error, sizeof app->error, "%s", j.err);
-        return -1;
-    }
-    pthread_mutex_init(&j.lock, NULL);
-    pthread_t th[PV_MAX_WORKERS];
-    worker_arg wa[PV_MAX_WORKERS];
-    int started = 0;
-    for (int k = 1; k < nw; k++) {
-        wa[k].j = &j;
-        wa[k].id = k;
-        if (pthread_create(&th[k], NULL, work, &wa[k]) != 0)
-            break;
-        started = k;
-    }
-    wa[0].j = &j;
-    wa[0].id = 0;
-    work(&wa[0]);
-    for (int k = 1; k <= started; k++)
-        pthread_join(th[k], NULL);
-    pthread_mutex_destroy(&j.lock);
-    if (j.failed) {
-        snprintf(app->error, sizeof app->error, "%s", j.err);
-        return -1;
-    }
+    int rc = pv_frame_render(&f, &app->mesh, &app->view, err, sizeof err);
+    if (rc < 0)
+        snprintf(app->error, sizeof app->error, "%s", err);
+    else
+        pv_app_check_frame(app, &f, &app->mesh);
+    pv_frame_free(&f);
     app->shade_ms = pv_now_ms() - t0;
-    return 0;
+    return rc;
 }
+
+int pv_emit_rib(const pv_app *app, const char *path, const char *image, char *err, size_t errlen)
+{
+    pv_frame f;
+    if (pv_frame_snapshot(&f, app, app->shading_rate) < 0) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    FILE *probe = fopen(path, "w"); /* libri's writer reports errors only to its handler */
+    if (!probe) {
+        snprintf(err, errlen, "%s: cannot be written", path);
+        pv_frame_free(&f);
+        return -1;
+    }
+    fclose(probe);
+    RiBegin((RtToken)path);
+    int rc = pv_frame_issue(&f, 1, image, NULL, err, errlen);
+    RiEnd();
+    pv_frame_free(&f);
+    return rc;
+}
+
+/* ---- reload ----------------------------------------------------------------------- */
 
 static long mtime_of(const char *path)
 {
@@ -148,8 +282,6 @@ long pv_watch_mtime(const char *path)
 int pv_app_reload(pv_app *app, int force)
 {
     const char *path = pv_shader_path(app->shader);
-    if (!*path)
-        return 1;
     long t = pv_watch_mtime(path);
     if (!force && t == app->watch_mtime)
         return 1;

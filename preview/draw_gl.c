@@ -1,5 +1,5 @@
-/* draw_gl.c — the GL hider: shaded grids drawn as triangle strips with a
- * depth buffer, legacy (1.1) vertex arrays so it runs on any context OSMesa
+/* draw_gl.c — the GL hider: the grids librender shaded, drawn as triangle
+ * strips with a depth buffer, legacy (1.1) vertex arrays so it runs on any context OSMesa
  * or a window gives.
  *
  * Every GL entry point is looked up through the context's own loader (see
@@ -22,7 +22,6 @@
     X(void, DepthFunc, (GLenum))                                                    \
     X(void, MatrixMode, (GLenum))                                                   \
     X(void, LoadMatrixf, (const GLfloat *))                                         \
-    X(void, LoadIdentity, (void))                                                   \
     X(void, EnableClientState, (GLenum))                                            \
     X(void, DisableClientState, (GLenum))                                           \
     X(void, VertexPointer, (GLint, GLenum, GLsizei, const GLvoid *))                \
@@ -31,6 +30,7 @@
     X(void, ReadPixels, (GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, GLvoid *)) \
     X(void, PixelStorei, (GLenum, GLint))                                           \
     X(void, ShadeModel, (GLenum))                                                   \
+    X(void, BlendFunc, (GLenum, GLenum))                                            \
     X(void, Finish, (void))                                                         \
     X(const GLubyte *, GetString, (GLenum))
 
@@ -38,9 +38,8 @@ struct pv_gl {
 #define GL_FIELD_(ret, name, args) ret (*name) args;
     GL_FUNCS(GL_FIELD_)
 #undef GL_FIELD_
-    float *pos, *col;    /* interleaved scratch: 3 floats per vertex */
-    unsigned *idx;
-    size_t cap, icap;
+    unsigned *idx;       /* one strip's indices */
+    size_t icap;
 };
 
 pv_gl *pv_gl_create(pv_glproc (*getproc)(const char *name), char *err, size_t errlen)
@@ -70,8 +69,6 @@ void pv_gl_destroy(pv_gl *gl)
 {
     if (!gl)
         return;
-    free(gl->pos);
-    free(gl->col);
     free(gl->idx);
     free(gl);
 }
@@ -82,35 +79,66 @@ const char *pv_gl_renderer(pv_gl *gl)
     return s ? (const char *)s : "?";
 }
 
-/* The projection of scene.c's raster mapping: camera space (left-handed,
-   z forward) straight to clip space, the shorter side spanning fov. */
-static void projection(const pv_camera *cam, int w, int h, float m[16])
+/* Clip space for GL from librender's camera: cam_to_screen, then the screen
+   window onto [-1, 1]; depth from the mesh's own range (24-bit depth stays
+   fine whatever the scene's units).  Row vectors, so the row-major array is
+   what glLoadMatrixf reads column-major. */
+static void projection(const pv_view *v, const pv_mesh *m, float out[16])
 {
-    float mn = (float)(w < h ? w : h);
-    float f = 1.0f / tanf(cam->fov * 3.14159265f / 360);
-    float ax = w / mn, ay = h / mn;
-    float n = 0.05f, fa = 100.0f;
-    memset(m, 0, 16 * sizeof *m);
-    m[0] = f / ax;
-    m[5] = f / ay;
-    m[10] = (fa + n) / (fa - n);
-    m[11] = 1;
-    m[14] = -2 * fa * n / (fa - n);
+    const double(*M)[4] = v->cam_to_screen;
+    double l = v->screen[0], r = v->screen[1], b = v->screen[2], t = v->screen[3];
+    double sx = 2 / (r - l), ox = -(r + l) / (r - l), sy = 2 / (t - b), oy = -(t + b) / (t - b);
+    double zn = m->zmin < m->zmax ? m->zmin : 0.1, zf = m->zmax > zn ? m->zmax : zn + 10;
+    /* room for an orbit or zoom drawn before its re-shade arrives */
+    zn = zn * 0.5 > 1e-4 * zf ? zn * 0.5 : 1e-4 * zf;
+    zf = zf * 2 + 1e-3;
+    double a, c;
+    /* z_clip = a z + c: over w = z (perspective) or w = 1, -1 at zn and 1 at zf */
+    if (v->perspective) {
+        a = (zf + zn) / (zf - zn);
+        c = -2 * zf * zn / (zf - zn);
+    } else {
+        a = 2 / (zf - zn);
+        c = -(zf + zn) / (zf - zn);
+    }
+    for (int k = 0; k < 4; k++) {
+        out[4 * k + 0] = (float)(M[k][0] * sx + M[k][3] * ox);
+        out[4 * k + 1] = (float)(M[k][1] * sy + M[k][3] * oy);
+        out[4 * k + 2] = (float)(k == 2 ? a : k == 3 ? c : 0);
+        out[4 * k + 3] = (float)M[k][3];
+    }
 }
 
-static int reserve(pv_gl *gl, size_t nv, size_t ni)
+/* The mesh's camera space -> the camera now: inverse(mesh w2c) x w2c, both
+   rigid here (an orbit); identity when they are the same camera. */
+static void modelview(const float from[16], const float to[16], float out[16])
 {
-    if (nv > gl->cap) {
-        float *p = realloc(gl->pos, nv * 3 * sizeof *p), *c;
-        if (!p)
-            return -1;
-        gl->pos = p;
-        c = realloc(gl->col, nv * 3 * sizeof *c);
-        if (!c)
-            return -1;
-        gl->col = c;
-        gl->cap = nv;
+    if (memcmp(from, to, 16 * sizeof(float)) == 0) {
+        memset(out, 0, 16 * sizeof(float));
+        for (int i = 0; i < 4; i++)
+            out[5 * i] = 1;
+        return;
     }
+    float inv[16];
+    for (int i = 0; i < 3; i++) { /* the rotation's transpose, the translation undone */
+        for (int j = 0; j < 3; j++)
+            inv[i * 4 + j] = from[j * 4 + i];
+        inv[i * 4 + 3] = 0;
+    }
+    for (int j = 0; j < 3; j++)
+        inv[12 + j] = -(from[12] * inv[j] + from[13] * inv[4 + j] + from[14] * inv[8 + j]);
+    inv[15] = 1;
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            float s = 0;
+            for (int k = 0; k < 4; k++)
+                s += inv[i * 4 + k] * to[k * 4 + j];
+            out[i * 4 + j] = s;
+        }
+}
+
+static int reserve(pv_gl *gl, size_t ni)
+{
     if (ni > gl->icap) {
         unsigned *q = realloc(gl->idx, ni * sizeof *q);
         if (!q)
@@ -121,10 +149,12 @@ static int reserve(pv_gl *gl, size_t nv, size_t ni)
     return 0;
 }
 
-void pv_gl_draw(pv_gl *gl, const pv_dice *d, const pv_camera *cam, int w, int h, const float bg[3])
+void pv_gl_draw(pv_gl *gl, const pv_mesh *m, const pv_view *view, const float w2c[16], int w,
+                int h, const float bg[3])
 {
-    float proj[16];
-    projection(cam, w, h, proj);
+    float proj[16], mv[16];
+    projection(view, m, proj);
+    modelview(m->world_to_camera, w2c, mv);
     gl->Viewport(0, 0, w, h);
     gl->ClearColor(bg[0], bg[1], bg[2], 1);
     gl->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -132,28 +162,23 @@ void pv_gl_draw(pv_gl *gl, const pv_dice *d, const pv_camera *cam, int w, int h,
     gl->DepthFunc(GL_LESS);
     gl->Disable(GL_CULL_FACE);
     gl->Disable(GL_LIGHTING);
+    /* Ci comes premultiplied by Oi, as the hider composites it */
+    gl->Enable(GL_BLEND);
+    gl->BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     gl->ShadeModel(GL_SMOOTH);
     gl->MatrixMode(GL_PROJECTION);
     gl->LoadMatrixf(proj);
     gl->MatrixMode(GL_MODELVIEW);
-    gl->LoadIdentity();
+    gl->LoadMatrixf(mv);
     gl->EnableClientState(GL_VERTEX_ARRAY);
     gl->EnableClientState(GL_COLOR_ARRAY);
-    for (int gi = 0; gi < d->ngrids; gi++) {
-        const pv_grid *g = &d->grids[gi];
-        int n = g->n, nu = g->nu, nv = g->nv;
-        if (reserve(gl, (size_t)n, (size_t)nu * 2) < 0)
+    for (int gi = 0; gi < m->n; gi++) {
+        const pv_mgrid *g = &m->g[gi];
+        int nu = g->nu, nv = g->nv;
+        if (reserve(gl, (size_t)nu * 2) < 0)
             break;
-        for (int i = 0; i < n; i++) {
-            for (int c = 0; c < 3; c++) {
-                gl->pos[3 * i + c] = g->P[c * n + i];
-                float v = g->Ci[c * n + i];
-                /* display gamma 1 like rendrib's default Exposure; clamp as Quantize does */
-                gl->col[3 * i + c] = v < 0 ? 0 : v > 1 ? 1 : v;
-            }
-        }
-        gl->VertexPointer(3, GL_FLOAT, 0, gl->pos);
-        gl->ColorPointer(3, GL_FLOAT, 0, gl->col);
+        gl->VertexPointer(3, GL_FLOAT, 0, g->P);
+        gl->ColorPointer(4, GL_FLOAT, 0, g->C);
         /* one strip per row of micropolygons: (i, j+1) (i, j) pairs */
         for (int j = 0; j + 1 < nv; j++) {
             for (int i = 0; i < nu; i++) {
@@ -165,6 +190,7 @@ void pv_gl_draw(pv_gl *gl, const pv_dice *d, const pv_camera *cam, int w, int h,
     }
     gl->DisableClientState(GL_COLOR_ARRAY);
     gl->DisableClientState(GL_VERTEX_ARRAY);
+    gl->Disable(GL_BLEND);
 }
 
 void pv_gl_read(pv_gl *gl, int w, int h, unsigned char *rgba)

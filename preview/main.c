@@ -10,7 +10,8 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: slpreview [shader.sl | shader.slo] [options]\n"
-            "  --object sphere|plane|torus|cube   the object to shade (sphere)\n"
+            "  --object sphere|plane|torus|cube|teapot  the object to shade (sphere)\n"
+            "  --scene FILE.rib                   the scene's camera and lights instead of the rig\n"
             "  -p name=value                      set a shader parameter (repeatable)\n"
             "  --size W H                         image / window size (512 512)\n"
             "  --rate R                           shading rate in pixels (1)\n"
@@ -20,7 +21,7 @@ static void usage(FILE *f)
             "  --rib                              print the Surface line and exit\n"
             "  --emit-rib FILE                    write the scene as RIB (for rendrib; -o: its image)\n"
             "  --bench N                          re-shade N times and print ms per re-shade\n"
-            "  --threads N                        dice + shade on N threads (one per core)\n"
+            "  --threads N                        renderer threads (0: one per core)\n"
             "  --background R G B                 background colour (0.18 0.18 0.2)\n"
             "  -v                                 say what is used\n");
 }
@@ -37,11 +38,11 @@ static int bench(pv_app *app, int n)
         if (app->shade_ms < best)
             best = app->shade_ms;
     }
-    printf("shader %s  size %dx%d  rate %g  points %ld  grids %d  engine %s\n",
+    printf("shader %s  size %dx%d  rate %g  points %ld  grids %d  threads %d\n",
            pv_shader_name(app->shader), app->cam.width, app->cam.height, app->shading_rate,
-           app->dice.points, app->dice.ngrids, pv_shader_engine(app->shader));
-    printf("re-shade (dice + shade) ms: best %.2f  mean %.2f  over %d runs (last: dice %.2f)\n",
-           best, sum / n, n, app->dice_ms);
+           app->mesh.points, app->mesh.n, app->threads);
+    printf("re-shade (librender dice + shade) ms: best %.2f  mean %.2f  over %d runs\n", best,
+           sum / n, n);
     return 0;
 }
 
@@ -52,21 +53,19 @@ int main(int argc, char **argv)
     int nsets = 0, offscreen = 0, rib = 0, nbench = 0, w = 512, h = 512;
     float az = 0, el = 20;
     pv_app app;
-    memset(&app, 0, sizeof app);
-    app.object = PV_SPHERE;
-    app.shading_rate = 1;
-    app.bg[0] = 0.18f;
-    app.bg[1] = 0.18f;
-    app.bg[2] = 0.2f;
+    pv_app_init(&app);
 
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--object") == 0 && i + 1 < argc) {
             app.object = pv_object_from_name(argv[++i]);
             if (app.object < 0) {
-                fprintf(stderr, "slpreview: unknown object '%s' (sphere, plane, torus, cube)\n", argv[i]);
+                fprintf(stderr, "slpreview: unknown object '%s' (%s)\n", argv[i],
+                        pv_object_list());
                 return 2;
             }
+        } else if (strcmp(a, "--scene") == 0 && i + 1 < argc) {
+            app.scene = argv[++i];
         } else if (strcmp(a, "-p") == 0 && i + 1 < argc) {
             if (nsets < 128)
                 sets[nsets++] = argv[++i];
@@ -125,8 +124,13 @@ int main(int argc, char **argv)
     app.shader = pv_shader_load(shader_path, err, sizeof err);
     if (!app.shader) {
         fprintf(stderr, "slpreview: %s\n", err);
+        pv_app_finish(&app);
         return 1;
     }
+    if (app.verbose)
+        fprintf(stderr, "slpreview: %s shader \"%s\" (compiled into %s)\n",
+                pv_role_name(pv_shader_role(app.shader)), pv_shader_name(app.shader),
+                pv_shader_dir(app.shader));
     if (shader_path)
         app.watch_mtime = pv_watch_mtime(shader_path);
     for (int i = 0; i < nsets; i++) {
@@ -134,12 +138,12 @@ int main(int argc, char **argv)
         const char *value;
         if (pv_split_assign(sets[i], name, sizeof name, &value) < 0) {
             fprintf(stderr, "slpreview: -p wants name=value, not '%s'\n", sets[i]);
-            pv_shader_destroy(app.shader);
+            pv_app_finish(&app);
             return 2;
         }
         if (pv_shader_set_text(app.shader, name, value, err, sizeof err) < 0) {
             fprintf(stderr, "slpreview: %s\n", err);
-            pv_shader_destroy(app.shader);
+            pv_app_finish(&app);
             return 2;
         }
     }
@@ -168,9 +172,12 @@ int main(int argc, char **argv)
             fprintf(stderr, "slpreview: %s\n", err);
             rc = 1;
         } else if (app.verbose) {
-            fprintf(stderr, "slpreview: %s: %ld points in %d grids, diced + shaded in %.1f ms "
-                    "(dicing %.1f) by %s\n", out, app.dice.points, app.dice.ngrids, app.shade_ms,
-                    app.dice_ms, pv_shader_engine(app.shader));
+            fprintf(stderr, "slpreview: %s: %ld points in %d grids, diced + shaded by librender "
+                    "in %.1f ms\n", out, app.mesh.points, app.mesh.n, app.shade_ms);
+        }
+        if (app.note[0]) {
+            fprintf(stderr, "slpreview: %s\n", app.note);
+            rc = rc ? rc : 3;
         }
     } else {
 #ifdef PV_HAVE_WINDOW
@@ -181,7 +188,6 @@ int main(int argc, char **argv)
         rc = 1;
 #endif
     }
-    pv_dice_finish(&app.dice);
-    pv_shader_destroy(app.shader);
+    pv_app_finish(&app);
     return rc;
 }

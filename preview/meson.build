@@ -11,11 +11,22 @@ if not preview_enabled
     endif
   endforeach
   message('preview: slpreview is not built: missing ' + ', '.join(missing))
+elif not (is_variable('librender_dep') and is_variable('libri_dep') and
+         is_variable('libslc_dep') and is_variable('libslvm_dep'))
+  # One shading path: the previewer shades through librender (libri's
+  # "render" backend) and compiles with libslc; without them there is no
+  # previewer rather than a second renderer.
+  message('preview: slpreview is not built: it needs libri, librender, libslc and libslvm')
 else
-  pv_args = []
-  pv_core_src = files('scene.c', 'shade.c', 'draw_gl.c', 'offscreen_osmesa.c', 'image.c', 'app.c',
-                      'rib_scene.c')
-  pv_core_deps = [osmesa_dep, m_dep, thread_dep]
+  pv_args = [
+    # the default plastic and the #include folder: the source tree's shaders/
+    # unless GOBO_SHADER_DIR says otherwise (librender finds the compiled ones)
+    '-DPV_SHADER_DIR="' + (meson.project_source_root() / 'shaders') + '"',
+  ]
+  pv_core_src = files('shader.c', 'scene.c', 'app.c', 'draw_gl.c', 'offscreen_osmesa.c',
+                      'image.c')
+  pv_core_deps = [osmesa_dep, m_dep, thread_dep, libri_dep, librender_dep, libslc_dep,
+                  libslvm_dep]
 
   # PNG and friends through OpenImageIO (the one adapter file); PPM without.
   if oiio_dep.found()
@@ -25,21 +36,7 @@ else
   else
     message('preview: OpenImageIO not found: --offscreen writes PPM images')
   endif
-
-  # Shading on libslvm, with libslc for in-process compiles; without them
-  # (a tree without those modules) the previewer shades its default object
-  # with the built-in C plastic.
-  pv_vm = is_variable('libslc_dep') and is_variable('libslvm_dep')
-  if pv_vm
-    pv_core_src += files('shade_vm.c')
-    # The rig's light shaders (and -I for #include) come from the source
-    # tree's shaders/ unless GOBO_SHADER_DIR says otherwise.
-    pv_args += ['-DPV_HAVE_VM',
-                '-DPV_SHADER_DIR="' + (meson.project_source_root() / 'shaders') + '"']
-    pv_core_deps += [libslc_dep, libslvm_dep]
-  else
-    message('preview: libslvm / libslc not built: built-in C plastic only')
-  endif
+  pv_vm = true
 
   pv_core = static_library('pv_core', pv_core_src,
     c_args: pv_args, cpp_args: pv_args,

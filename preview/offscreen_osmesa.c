@@ -1,6 +1,7 @@
 /* offscreen_osmesa.c — `slpreview --offscreen`: the same scene, shading and
  * GL drawing as the window, into an OSMesa buffer, written as an image.
  *
+ * app->mesh is drawn as it is (pv_app_shade fills it first).
  * OSMesa has no multisampling: the frame is drawn at twice the size and
  * averaged 2x2 (4 samples per pixel, as the window asks GLFW for).
  */
@@ -43,7 +44,8 @@ int pv_offscreen_render(pv_app *app, const char *out_path, char *err, size_t err
         goto done;
     if (app->verbose)
         fprintf(stderr, "slpreview: OSMesa renderer %s\n", pv_gl_renderer(gl));
-    pv_gl_draw(gl, &app->dice, &app->cam, W, H, app->bg);
+    pv_gl_draw(gl, &app->mesh, &app->view, app->scene ? app->mesh.world_to_camera
+                                                      : app->cam.world_to_camera, W, H, app->bg);
     pv_gl_read(gl, W, H, img);
     pv_image_downsample(img, w, h, out);
     rc = pv_image_write(out_path, w, h, out, err, errlen);

@@ -53,8 +53,11 @@ void pv_panel_frame(pv_app *app, pv_panel_state *st, double fps)
     ImGui::SetNextWindowBgAlpha(0.8f);
     ImGui::Begin("slpreview", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
     pv_shader *sh = app->shader;
-    ImGui::Text("%s  %s", pv_shader_name(sh), *pv_shader_path(sh) ? pv_shader_path(sh) : "(built-in)");
-    ImGui::Text("%.1f ms / re-shade   %.0f fps   %ld points", app->shade_ms, fps, app->dice.points);
+    ImGui::Text("%s %s  %s", pv_role_name(pv_shader_role(sh)), pv_shader_name(sh),
+                pv_shader_path(sh));
+    ImGui::Text("%.1f ms / re-shade   %.0f fps   %ld points", app->shade_ms, fps, app->mesh.points);
+    if (app->note[0])
+        ImGui::TextWrapped("%s", app->note);
     if (app->error[0]) {
         ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.35f, 0.3f, 1));
         ImGui::TextWrapped("%s", app->error);

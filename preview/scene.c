@@ -1,26 +1,27 @@
-/* scene.c — the previewer's default scene: orbit camera, light rig, and the
- * dicing of the preview objects into camera-space grids.
+/* scene.c — the previewer's scene as Ri calls: the orbit camera (or a
+ * --scene RIB's camera and lights), the default light rig, the object, and
+ * the shader in its role.  The same calls go to librender for a re-shade
+ * and to libri's RIB writer for --emit-rib, so rendrib renders exactly what
+ * the preview shows.
  *
- * Interim: librender (render.h) does not dice yet; when it does, the object
- * goes through its dicing and this file keeps only the camera and the rig
- * (one code path for grids, whatever draws them).  Each object is a set of
- * parametric patches; a patch is diced so that a micropolygon is about
- * shading_rate pixels in area, measured on its projection (all patches of
- * an object alike, so that shared edges match), and split into grids of at
- * most PV_GRID_MAX micropolygons a side.  Patches of closed objects that
- * face away from the eye at every sample are not diced.
+ * Roles: a surface shader shades the object under the rig; a light shader
+ * takes the key light's place (its "shader" space stands at the key, looking
+ * at the object, so the standard lights' defaults light it from there; the
+ * rim light is left out) and the standard plastic shades; a displacement
+ * shader displaces the object under plastic; a volume shader is the
+ * object's Atmosphere under plastic.
  */
 #include "pv_int.h"
 
+#include <ri.h>
+#include <ri/rib.h>
+
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define PV_PI 3.14159265358979323846
-#define PV_GRID_MAX 48 /* micropolygons per grid side */
-#define PCOLS 16       /* patches of the sphere and torus: columns (u) */
-#define PROWS 16       /* and rows (v); more patches cull and adapt finer */
-#define PMAX (PCOLS * PROWS)
 
 /* Ambient, key (upper left, in front), fill (right, low), rim (behind, above).
    Directions are camera space: the rig follows the view like a studio's. */
@@ -31,7 +32,8 @@ const pv_light pv_rig[PV_NLIGHTS] = {
     {"distantlight", "rim", 0.55f, {1, 1, 1}, {0.3f, 0.8f, 1.5f}, {0, 0, 0}},
 };
 
-static const char *const object_names[PV_OBJECT_COUNT] = {"sphere", "plane", "torus", "cube"};
+static const char *const object_names[PV_OBJECT_COUNT] = {"sphere", "plane", "torus", "cube",
+                                                          "teapot"};
 
 int pv_object_from_name(const char *name)
 {
@@ -44,6 +46,11 @@ int pv_object_from_name(const char *name)
 const char *pv_object_name(int obj)
 {
     return obj >= 0 && obj < PV_OBJECT_COUNT ? object_names[obj] : "?";
+}
+
+const char *pv_object_list(void)
+{
+    return "sphere|plane|torus|cube|teapot";
 }
 
 /* ---- camera --------------------------------------------------------------- */
@@ -101,334 +108,436 @@ void pv_camera_update(pv_camera *cam)
     m[15] = 1;
 }
 
-static void xform_point(const float m[16], const double p[3], double r[3])
+/* camera -> world of a rigid world_to_camera (row vectors): the transpose of
+   the rotation, then the translation undone. */
+static void rigid_inverse(const float m[16], RtMatrix out)
 {
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++)
+            out[i][j] = m[j * 4 + i];
+        out[i][3] = 0;
+    }
     for (int j = 0; j < 3; j++)
-        r[j] = p[0] * m[j] + p[1] * m[4 + j] + p[2] * m[8 + j] + m[12 + j];
+        out[3][j] = -(m[12] * out[0][j] + m[13] * out[1][j] + m[14] * out[2][j]);
+    out[3][3] = 1;
 }
 
-static void xform_vector(const float m[16], const double p[3], double r[3])
+/* ---- frames ----------------------------------------------------------------- */
+
+int pv_frame_snapshot(pv_frame *f, const pv_app *app, float rate)
 {
-    for (int j = 0; j < 3; j++)
-        r[j] = p[0] * m[j] + p[1] * m[4 + j] + p[2] * m[8 + j];
-}
-
-/* Camera space -> raster (x right, y down); the shorter image side spans
-   the field of view. */
-static void project(const pv_camera *cam, const double p[3], double out[2])
-{
-    double s = (cam->width < cam->height ? cam->width : cam->height) * 0.5 /
-               tan(cam->fov * PV_PI / 360);
-    double z = p[2] > 1e-4 ? p[2] : 1e-4;
-    out[0] = cam->width * 0.5 + p[0] / z * s;
-    out[1] = cam->height * 0.5 - p[1] / z * s;
-}
-
-/* ---- objects: (u, v) in the patch -> world P, dP/du, dP/dv, N --------------- */
-
-typedef struct patch {
-    int obj, face;
-    double u0, u1, v0, v1; /* the part of the object's (u, v) square */
-    int closed;
-} patch;
-
-/* The object at (u, v), with the angles' cosines and sines precomputed
-   (sphere: phi = 2 pi u, theta = pi (1/2 - v); torus: phi = 2 pi u,
-   psi = 2 pi v; unused by the plane and cube). */
-static void eval_trig(const patch *pa, double u, double v, double cp, double sp, double ct,
-                      double st, double P[3], double du[3], double dv[3], double N[3])
-{
-    switch (pa->obj) {
-    case PV_SPHERE:
-        P[0] = ct * sp; P[1] = st; P[2] = -ct * cp;
-        du[0] = 2 * PV_PI * ct * cp; du[1] = 0; du[2] = 2 * PV_PI * ct * sp;
-        dv[0] = PV_PI * st * sp; dv[1] = -PV_PI * ct; dv[2] = -PV_PI * st * cp;
-        N[0] = P[0]; N[1] = P[1]; N[2] = P[2];
-        break;
-    case PV_PLANE:
-        P[0] = 2 * u - 1; P[1] = 1 - 2 * v; P[2] = 0;
-        du[0] = 2; du[1] = 0; du[2] = 0;
-        dv[0] = 0; dv[1] = -2; dv[2] = 0;
-        N[0] = 0; N[1] = 0; N[2] = -1;
-        break;
-    case PV_TORUS: {
-        const double R = 0.7, r = 0.3;
-        double cs = ct, ss = st; /* psi */
-        double rr = R + r * cs;
-        P[0] = rr * sp; P[1] = r * ss; P[2] = -rr * cp;
-        du[0] = 2 * PV_PI * rr * cp; du[1] = 0; du[2] = 2 * PV_PI * rr * sp;
-        dv[0] = -2 * PV_PI * r * ss * sp; dv[1] = 2 * PV_PI * r * cs; dv[2] = 2 * PV_PI * r * ss * cp;
-        N[0] = cs * sp; N[1] = ss; N[2] = -cs * cp;
-        break;
-    }
-    default: { /* cube face: a square of side 1.4 */
-        static const double axes[6][3][3] = {
-            /* normal, u direction, v direction */
-            {{0, 0, -1}, {1, 0, 0}, {0, -1, 0}}, {{0, 0, 1}, {-1, 0, 0}, {0, -1, 0}},
-            {{1, 0, 0}, {0, 0, 1}, {0, -1, 0}},  {{-1, 0, 0}, {0, 0, -1}, {0, -1, 0}},
-            {{0, 1, 0}, {1, 0, 0}, {0, 0, 1}},   {{0, -1, 0}, {1, 0, 0}, {0, 0, -1}},
-        };
-        const double(*ax)[3] = axes[pa->face];
-        const double h = 0.7;
-        for (int c = 0; c < 3; c++) {
-            P[c] = h * (ax[0][c] + (2 * u - 1) * ax[1][c] + (2 * v - 1) * ax[2][c]);
-            du[c] = 2 * h * ax[1][c];
-            dv[c] = 2 * h * ax[2][c];
-            N[c] = ax[0][c];
-        }
-        break;
-    }
-    }
-}
-
-static double v_angle(int obj, double v)
-{
-    return obj == PV_SPHERE ? PV_PI * (0.5 - v) : 2 * PV_PI * v;
-}
-
-static void eval(const patch *pa, double u, double v, double P[3], double du[3], double dv[3],
-                 double N[3])
-{
-    double ph = 2 * PV_PI * u, th = v_angle(pa->obj, v);
-    eval_trig(pa, u, v, cos(ph), sin(ph), cos(th), sin(th), P, du, dv, N);
-}
-
-static int object_patches(int obj, patch *out, int max)
-{
-    int n = 0;
-    if (obj == PV_SPHERE || obj == PV_TORUS) {
-        for (int j = 0; j < PROWS; j++)
-            for (int i = 0; i < PCOLS && n < max; i++)
-                out[n++] = (patch){obj, 0, (double)i / PCOLS, (double)(i + 1) / PCOLS,
-                                   (double)j / PROWS, (double)(j + 1) / PROWS, 1};
-    } else if (obj == PV_PLANE) {
-        out[n++] = (patch){obj, 0, 0, 1, 0, 1, 0};
-    } else {
-        for (int f = 0; f < 6 && n < max; f++)
-            out[n++] = (patch){obj, f, 0, 1, 0, 1, 1};
-    }
-    return n;
-}
-
-/* ---- dicing ---------------------------------------------------------------- */
-
-#define NS 5 /* samples per side to measure and cull a patch */
-
-#define GRID_FLOATS 36 /* per vertex: 10 triples (P N Ng dPdu dPdv I Cs Os Ci Oi), 6 floats */
-
-static void grid_point(pv_grid *g, float *b)
-{
-    int n = g->n;
-    float **three[] = {&g->P, &g->N, &g->Ng, &g->dPdu, &g->dPdv, &g->I, &g->Cs, &g->Os, &g->Ci, &g->Oi};
-    for (size_t k = 0; k < sizeof three / sizeof three[0]; k++, b += 3 * n)
-        *three[k] = b;
-    float **one[] = {&g->u, &g->v, &g->s, &g->t, &g->du, &g->dv};
-    for (size_t k = 0; k < sizeof one / sizeof one[0]; k++, b += n)
-        *one[k] = b;
-}
-
-/* Adds grid [u0,u1] x [v0,v1] of pa, mu x mv micropolygons, to the plan. */
-static int plan_grid(pv_dice *d, const patch *pa, double u0, double u1, double v0, double v1,
-                     int mu, int mv)
-{
-    if (d->ngrids == d->gcap) {
-        int nc = d->gcap ? d->gcap * 2 : 64;
-        pv_grid *ng = realloc(d->grids, (size_t)nc * sizeof *ng);
-        if (!ng)
-            return -1;
-        d->grids = ng;
-        d->gcap = nc;
-    }
-    pv_grid *g = &d->grids[d->ngrids++];
-    memset(g, 0, sizeof *g);
-    g->nu = mu + 1;
-    g->nv = mv + 1;
-    g->n = g->nu * g->nv;
-    g->obj = pa->obj;
-    g->face = pa->face;
-    g->u0 = u0;
-    g->u1 = u1;
-    g->v0 = v0;
-    g->v1 = v1;
-    d->points += g->n;
-    return 0;
-}
-
-void pv_dice_grid(pv_dice *d, int gi)
-{
-    pv_grid *g = &d->grids[gi];
-    const float *m = d->world_to_camera;
-    patch pa = {g->obj, g->face, 0, 1, 0, 1, 0};
-    int n = g->n, nu = g->nu, nv = g->nv, mu = nu - 1, mv = nv - 1;
-    double cu[PV_GRID_MAX + 1], su[PV_GRID_MAX + 1], cv[PV_GRID_MAX + 1], sv[PV_GRID_MAX + 1];
-    for (int i = 0; i < nu; i++) {
-        double ph = 2 * PV_PI * (g->u0 + (g->u1 - g->u0) * i / mu);
-        cu[i] = cos(ph);
-        su[i] = sin(ph);
-    }
-    for (int j = 0; j < nv; j++) {
-        double th = v_angle(g->obj, g->v0 + (g->v1 - g->v0) * j / mv);
-        cv[j] = cos(th);
-        sv[j] = sin(th);
-    }
-    float fdu = (float)((g->u1 - g->u0) / mu), fdv = (float)((g->v1 - g->v0) / mv);
-    for (int j = 0; j < nv; j++) {
-        double vv = g->v0 + (g->v1 - g->v0) * j / mv;
-        for (int i = 0; i < nu; i++) {
-            int k = j * nu + i;
-            double uu = g->u0 + (g->u1 - g->u0) * i / mu;
-            double P[3], du[3], dv[3], N[3], cP[3], cdu[3], cdv[3], cN[3];
-            eval_trig(&pa, uu, vv, cu[i], su[i], cv[j], sv[j], P, du, dv, N);
-            xform_point(m, P, cP);
-            xform_vector(m, du, cdu);
-            xform_vector(m, dv, cdv);
-            xform_vector(m, N, cN); /* rigid camera: normals transform as vectors */
-            for (int c = 0; c < 3; c++) {
-                g->P[c * n + k] = (float)cP[c];
-                g->I[c * n + k] = (float)cP[c];
-                g->N[c * n + k] = g->Ng[c * n + k] = (float)cN[c];
-                g->dPdu[c * n + k] = (float)cdu[c];
-                g->dPdv[c * n + k] = (float)cdv[c];
-                g->Cs[c * n + k] = 1;
-                g->Os[c * n + k] = 1;
-                g->Ci[c * n + k] = 0;
-                g->Oi[c * n + k] = 1;
-            }
-            g->u[k] = (float)uu;
-            g->v[k] = (float)vv;
-            g->s[k] = (float)uu;
-            g->t[k] = (float)vv;
-            g->du[k] = fdu;
-            g->dv[k] = fdv;
-        }
-    }
-}
-
-/* Projects NS x NS samples of the patch: 1 when some sample faces the eye,
-   and the longest projected u and v lines in pixels. */
-static int measure_patch(const patch *pa, const pv_camera *cam, double *lu, double *lv)
-{
-    double r[NS][NS][2];
-    int facing = 0;
-    const float *m = cam->world_to_camera;
-    for (int j = 0; j < NS; j++) {
-        for (int i = 0; i < NS; i++) {
-            double uu = pa->u0 + (pa->u1 - pa->u0) * i / (NS - 1);
-            double vv = pa->v0 + (pa->v1 - pa->v0) * j / (NS - 1);
-            double P[3], du[3], dv[3], N[3], cP[3], cN[3];
-            eval(pa, uu, vv, P, du, dv, N);
-            xform_point(m, P, cP);
-            xform_vector(m, N, cN);
-            project(cam, cP, r[j][i]);
-            double l = sqrt(cP[0] * cP[0] + cP[1] * cP[1] + cP[2] * cP[2]);
-            if (cN[0] * cP[0] + cN[1] * cP[1] + cN[2] * cP[2] < 0.05 * l)
-                facing = 1;
-        }
-    }
-    *lu = *lv = 0;
-    for (int j = 0; j < NS; j++) {
-        double su = 0, sv = 0;
-        for (int i = 0; i + 1 < NS; i++) {
-            su += hypot(r[j][i + 1][0] - r[j][i][0], r[j][i + 1][1] - r[j][i][1]);
-            sv += hypot(r[i + 1][j][0] - r[i][j][0], r[i + 1][j][1] - r[i][j][1]);
-        }
-        if (su > *lu)
-            *lu = su;
-        if (sv > *lv)
-            *lv = sv;
-    }
-    return facing || !pa->closed;
-}
-
-/* Plans a patch as mu x mv micropolygons, in grids of at most PV_GRID_MAX a side. */
-static int plan_patch(pv_dice *d, const patch *pa, int mu, int mv)
-{
-    int ku = (mu + PV_GRID_MAX - 1) / PV_GRID_MAX, kv = (mv + PV_GRID_MAX - 1) / PV_GRID_MAX;
-    for (int b = 0; b < kv; b++) {
-        for (int a = 0; a < ku; a++) {
-            /* split mu micropolygons as evenly as possible between ku grids */
-            int ia0 = mu * a / ku, ia1 = mu * (a + 1) / ku;
-            int ib0 = mv * b / kv, ib1 = mv * (b + 1) / kv;
-            double uu0 = pa->u0 + (pa->u1 - pa->u0) * ia0 / mu;
-            double uu1 = pa->u0 + (pa->u1 - pa->u0) * ia1 / mu;
-            double vv0 = pa->v0 + (pa->v1 - pa->v0) * ib0 / mv;
-            double vv1 = pa->v0 + (pa->v1 - pa->v0) * ib1 / mv;
-            if (plan_grid(d, pa, uu0, uu1, vv0, vv1, ia1 - ia0, ib1 - ib0) < 0)
-                return -1;
-        }
-    }
-    return 0;
-}
-
-/* Patches that share an edge get the same number of micropolygons along it
-   (the densest either needs), so shared edges have the same vertices and
-   there are no cracks: on the sphere and torus (PCOLS columns x PROWS rows of
-   patches, row-major) mu is per column and mv per row; the cube's faces meet
-   in every direction and share one count. */
-int pv_dice_plan(pv_dice *d, int obj, const pv_camera *cam, float shading_rate)
-{
-    patch pa[PMAX];
-    int vis[PMAX];
-    double lu[PMAX], lv[PMAX], colu[PCOLS] = {0}, rowv[PROWS] = {0};
-    int np = object_patches(obj, pa, PMAX), rows = obj == PV_SPHERE || obj == PV_TORUS;
-    double edge = sqrt(shading_rate > 0.01f ? shading_rate : 0.01f), all = 0;
-    d->ngrids = 0;
-    d->points = 0;
-    memcpy(d->world_to_camera, cam->world_to_camera, sizeof d->world_to_camera);
-    for (int i = 0; i < np; i++) {
-        vis[i] = measure_patch(&pa[i], cam, &lu[i], &lv[i]);
-        if (!vis[i])
-            continue;
-        int c = rows ? i % PCOLS : 0, r = rows ? i / PCOLS : 0;
-        colu[c] = lu[i] > colu[c] ? lu[i] : colu[c];
-        rowv[r] = lv[i] > rowv[r] ? lv[i] : rowv[r];
-        all = lu[i] > all ? lu[i] : all;
-        all = lv[i] > all ? lv[i] : all;
-    }
-    for (int i = 0; i < np; i++) {
-        if (!vis[i])
-            continue;
-        double a = rows ? colu[i % PCOLS] : all, b = rows ? rowv[i / PCOLS] : all;
-        if (obj == PV_PLANE) {
-            a = lu[i];
-            b = lv[i];
-        }
-        int mu = (int)ceil(a / edge), mv = (int)ceil(b / edge);
-        mu = mu < 2 ? 2 : mu > 4096 ? 4096 : mu;
-        mv = mv < 2 ? 2 : mv > 4096 ? 4096 : mv;
-        if (plan_patch(d, &pa[i], mu, mv) < 0)
-            return -1;
-    }
-    /* one block for every grid, kept from frame to frame */
-    size_t need = (size_t)d->points * GRID_FLOATS;
-    if (need > d->arena_cap) {
-        float *a = malloc(need * sizeof *a);
-        if (!a)
-            return -1;
-        free(d->arena);
-        d->arena = a;
-        d->arena_cap = need;
-    }
-    float *b = d->arena;
-    for (int i = 0; i < d->ngrids; i++) {
-        grid_point(&d->grids[i], b);
-        b += (size_t)d->grids[i].n * GRID_FLOATS;
-    }
-    return 0;
-}
-
-int pv_dice_object(pv_dice *d, int obj, const pv_camera *cam, float shading_rate)
-{
-    if (pv_dice_plan(d, obj, cam, shading_rate) < 0)
+    memset(f, 0, sizeof *f);
+    const pv_shader *sh = app->shader;
+    snprintf(f->shader_name, sizeof f->shader_name, "%s", pv_shader_name(sh));
+    snprintf(f->shader_dir, sizeof f->shader_dir, "%s", pv_shader_dir(sh));
+    snprintf(f->source_dir, sizeof f->source_dir, "%s", pv_shader_path(sh));
+    char *slash = strrchr(f->source_dir, '/');
+    if (slash)
+        *slash = '\0';
+    else
+        snprintf(f->source_dir, sizeof f->source_dir, ".");
+    f->role = pv_shader_role(sh);
+    f->nparams = pv_shader_nparams(sh);
+    f->params = malloc(sizeof *f->params * (f->nparams > 0 ? (size_t)f->nparams : 1));
+    if (!f->params)
         return -1;
-    for (int i = 0; i < d->ngrids; i++)
-        pv_dice_grid(d, i);
+    for (int i = 0; i < f->nparams; i++)
+        f->params[i] = *pv_shader_cparam(sh, i);
+    f->cam = app->cam;
+    f->scene = app->scene;
+    f->object = app->object;
+    f->rate = rate;
+    f->threads = app->threads;
     return 0;
 }
 
-void pv_dice_finish(pv_dice *d)
+void pv_frame_free(pv_frame *f)
 {
-    free(d->arena);
-    free(d->grids);
-    memset(d, 0, sizeof *d);
+    free(f->params);
+    f->params = NULL;
+}
+
+static const char *type_word(int t)
+{
+    static const char *const w[] = {"float", "color", "point", "vector", "normal", "string", "matrix", "?"};
+    return w[t >= 0 && t <= PV_T_OTHER ? t : PV_T_OTHER];
+}
+
+/* The shader's parameter list for a V call: the values that differ from the
+   defaults (what the RIB line prints too). */
+typedef struct plist {
+    int n;
+    RtToken tok[64];
+    RtPointer val[64];
+    char names[64][PV_NAME_MAX + 16];
+    RtString str[64];
+    char shader[PV_NAME_MAX]; /* the name, writable as RtToken wants */
+} plist;
+
+static void plist_fill(plist *l, const pv_frame *f)
+{
+    l->n = 0;
+    snprintf(l->shader, sizeof l->shader, "%s", f->shader_name);
+    for (int i = 0; i < f->nparams && l->n < 64; i++) {
+        pv_param *p = &f->params[i];
+        if (!p->editable)
+            continue;
+        if (p->type == PV_T_STRING ? strcmp(p->sval, p->sdef) == 0
+                                   : memcmp(p->val, p->def, (size_t)p->nf * sizeof(float)) == 0)
+            continue;
+        snprintf(l->names[l->n], sizeof l->names[l->n], "%s %s", type_word(p->type), p->name);
+        l->tok[l->n] = l->names[l->n];
+        if (p->type == PV_T_STRING) {
+            l->str[l->n] = p->sval;
+            l->val[l->n] = &l->str[l->n];
+        } else {
+            l->val[l->n] = p->val;
+        }
+        l->n++;
+    }
+}
+
+/* The user's light stands where the key light comes from, as far from the
+   object's centre as the eye, its z axis towards the centre: the standard
+   lights' defaults (from (0,0,0), to (0,0,1) in "shader" space) then light
+   the object from the key's side.  Light space -> camera space. */
+static void key_frame(const float w2c[16], RtMatrix m)
+{
+    const pv_light *key = &pv_rig[1];
+    double c[3] = {w2c[12], w2c[13], w2c[14]}; /* the world origin in camera space */
+    double d[3] = {key->from[0] - key->to[0], key->from[1] - key->to[1], key->from[2] - key->to[2]};
+    double cl = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), z[3], x[3], y[3];
+    norm3(d);
+    for (int k = 0; k < 3; k++)
+        z[k] = -d[k];
+    double up[3] = {0, 1, 0};
+    cross3(up, z, x); /* left-handed like camera space: x = up x z, y = z x x */
+    if (x[0] * x[0] + x[2] * x[2] < 1e-12)
+        x[0] = 1, x[1] = 0, x[2] = 0;
+    norm3(x);
+    cross3(z, x, y);
+    for (int k = 0; k < 3; k++) {
+        m[0][k] = (RtFloat)x[k];
+        m[1][k] = (RtFloat)y[k];
+        m[2][k] = (RtFloat)z[k];
+        m[3][k] = (RtFloat)(c[k] + d[k] * cl);
+    }
+    m[0][3] = m[1][3] = m[2][3] = 0;
+    m[3][3] = 1;
+}
+
+/* The rig in camera space: inside TransformBegin with camera -> world. */
+static void issue_rig(const pv_frame *f, const float w2c[16])
+{
+    RtMatrix c2w;
+    rigid_inverse(w2c, c2w);
+    RiTransformBegin();
+    RiConcatTransform(c2w);
+    for (int l = 0; l < PV_NLIGHTS; l++) {
+        const pv_light *li = &pv_rig[l];
+        if (f->role == PV_ROLE_LIGHT && strcmp(li->role, "rim") == 0)
+            continue;
+        if (f->role == PV_ROLE_LIGHT && strcmp(li->role, "key") == 0) {
+            plist pl;
+            plist_fill(&pl, f);
+            RtMatrix l2c;
+            key_frame(w2c, l2c);
+            RiTransformBegin();
+            RiConcatTransform(l2c);
+            RiLightSourceV(pl.shader, pl.n, pl.tok, pl.val);
+            RiTransformEnd();
+            continue;
+        }
+        RtFloat in = li->intensity, col[3] = {li->color[0], li->color[1], li->color[2]};
+        RtFloat fr[3] = {li->from[0], li->from[1], li->from[2]};
+        RtFloat to[3] = {li->to[0], li->to[1], li->to[2]};
+        if (strcmp(li->shader, "distantlight") == 0)
+            RiLightSource((RtToken)"distantlight", (RtToken)"float intensity", &in,
+                          (RtToken)"color lightcolor", col, (RtToken)"point from", fr,
+                          (RtToken)"point to", to, RI_NULL);
+        else
+            RiLightSource((RtToken)"ambientlight", (RtToken)"float intensity", &in,
+                          (RtToken)"color lightcolor", col, RI_NULL);
+    }
+    RiTransformEnd();
+}
+
+/* The object with the shader in its role; y is up in the preview, z in RI's
+   quadrics. */
+static void issue_object(const pv_frame *f)
+{
+    plist pl;
+    plist_fill(&pl, f);
+    RiAttributeBegin();
+    RiShadingRate(f->rate);
+    switch (f->role) {
+    case PV_ROLE_SURFACE:
+        RiSurfaceV(pl.shader, pl.n, pl.tok, pl.val);
+        break;
+    case PV_ROLE_DISPLACEMENT: {
+        /* room for what the displacement may move, in the object's units */
+        RtFloat bound = 0.25f;
+        RtToken space = (RtToken)"shader";
+        RiAttribute((RtToken)"displacementbound", (RtToken)"float sphere", &bound,
+                    (RtToken)"string coordinatesystem", &space, RI_NULL);
+        RiDisplacementV(pl.shader, pl.n, pl.tok, pl.val);
+        RiSurface((RtToken)"plastic", RI_NULL);
+        break;
+    }
+    case PV_ROLE_VOLUME:
+        RiAtmosphereV(pl.shader, pl.n, pl.tok, pl.val);
+        RiSurface((RtToken)"plastic", RI_NULL);
+        break;
+    default:
+        RiSurface((RtToken)"plastic", RI_NULL);
+        break;
+    }
+    switch (f->object) {
+    case PV_SPHERE:
+        RiRotate(-90, 1, 0, 0);
+        RiSphere(1, -1, 1, 360, RI_NULL);
+        break;
+    case PV_TORUS:
+        RiRotate(-90, 1, 0, 0);
+        RiTorus(0.7f, 0.3f, 0, 360, 360, RI_NULL);
+        break;
+    case PV_PLANE: {
+        /* P00 P10 P01 P11: s right, t down, facing the default eye (-z) */
+        RtFloat P[12] = {-1, 1, 0, 1, 1, 0, -1, -1, 0, 1, -1, 0};
+        RiPatch((RtToken)"bilinear", (RtToken)"P", P, RI_NULL);
+        break;
+    }
+    case PV_CUBE: {
+        /* six bilinear faces (s, t across each), corners of a cube of side 1.4 */
+        static const signed char faces[6][4][3] = {
+            {{-1, 1, -1}, {1, 1, -1}, {-1, -1, -1}, {1, -1, -1}},
+            {{1, 1, 1}, {-1, 1, 1}, {1, -1, 1}, {-1, -1, 1}},
+            {{1, 1, -1}, {1, 1, 1}, {1, -1, -1}, {1, -1, 1}},
+            {{-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}},
+            {{-1, 1, 1}, {1, 1, 1}, {-1, 1, -1}, {1, 1, -1}},
+            {{-1, -1, -1}, {1, -1, -1}, {-1, -1, 1}, {1, -1, 1}},
+        };
+        for (int k = 0; k < 6; k++) {
+            RtFloat P[12];
+            for (int v = 0; v < 12; v++)
+                P[v] = 0.7f * faces[k][v / 3][v % 3];
+            RiPatch((RtToken)"bilinear", (RtToken)"P", P, RI_NULL);
+        }
+        break;
+    }
+    case PV_TEAPOT:
+        /* the Utah teapot is about 3 units wide and 1.6 high, z up, base at 0 */
+        RiRotate(-90, 1, 0, 0);
+        RiScale(0.55f, 0.55f, 0.55f);
+        RiTranslate(0, 0, -0.8f);
+        RiGeometry((RtToken)"teapot", RI_NULL);
+        break;
+    default:
+        break;
+    }
+    RiAttributeEnd();
+}
+
+/* Options every frame sets before WorldBegin: the shader's own folder first
+   (for a RIB file, the folder of the shader's source, where slc puts the .slo). */
+static void issue_options(const pv_frame *f, int to_file)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s:&", to_file ? f->source_dir : f->shader_dir);
+    RtString p = path;
+    RiOption((RtToken)"searchpath", (RtToken)"string shader", &p, RI_NULL);
+}
+
+/* ---- a --scene file: its camera and lights ------------------------------------ */
+
+/* The world-to-camera libri's state holds just after WorldBegin. */
+static void world_camera(pv_proj *proj)
+{
+    ri_state *st = ri_state_current();
+    if (!st)
+        return;
+    memcpy(proj->world_to_camera, ri_state_world_to_camera(st), sizeof proj->world_to_camera);
+    ri_state_unref(st);
+}
+
+typedef struct scene_rd {
+    const pv_frame *f;
+    int to_file;
+    pv_proj *proj;
+    int in_world, done;
+    struct {
+        RtInt id;
+        char name[64];
+        RtLightHandle h;
+    } lights[64];
+    int nlights;
+} scene_rd;
+
+static void tokens_of(const ri_call *c, RtToken *tok, RtPointer *val, int max, int *n)
+{
+    *n = 0;
+    for (int i = 0; i < c->nparams && *n < max; i++) {
+        tok[*n] = (RtToken)c->params[i].token;
+        val[*n] = (RtPointer)c->params[i].value;
+        (*n)++;
+    }
+}
+
+/* The light a RIB handle names (a number or a string). */
+static int light_slot(scene_rd *s, const ri_arg *a, int add)
+{
+    for (int i = 0; i < s->nlights; i++)
+        if (a->s ? strcmp(s->lights[i].name, a->s) == 0 : (!s->lights[i].name[0] && s->lights[i].id == a->i))
+            return i;
+    if (!add || s->nlights == 64)
+        return -1;
+    int i = s->nlights++;
+    s->lights[i].id = a->i;
+    snprintf(s->lights[i].name, sizeof s->lights[i].name, "%s", a->s ? a->s : "");
+    return i;
+}
+
+static void sc_call(void *self, const ri_call *c)
+{
+    scene_rd *s = self;
+    if (s->done)
+        return;
+    RtToken tok[64];
+    RtPointer val[64];
+    int n;
+    const ri_arg *a = c->args;
+    tokens_of(c, tok, val, 64, &n);
+    switch (c->req) {
+    case GOBO_REQ_Projection:
+        RiProjectionV(a[0].s, n, tok, val);
+        s->proj->perspective = a[0].s && strcmp(a[0].s, "perspective") == 0;
+        for (int i = 0; i < c->nparams; i++)
+            if (strcmp(c->params[i].name, "fov") == 0 && c->params[i].nvalues == 1 &&
+                c->params[i].decl.type == GOBO_TYPE_FLOAT)
+                s->proj->fov = *(const RtFloat *)c->params[i].value;
+        break;
+    case GOBO_REQ_ScreenWindow:
+        RiScreenWindow(a[0].f, a[1].f, a[2].f, a[3].f);
+        s->proj->screen_set = 1;
+        for (int i = 0; i < 4; i++)
+            s->proj->screen[i] = a[i].f;
+        break;
+    case GOBO_REQ_FrameAspectRatio:
+        RiFrameAspectRatio(a[0].f);
+        s->proj->frame_aspect = a[0].f;
+        break;
+    case GOBO_REQ_Clipping: RiClipping(a[0].f, a[1].f); break;
+    case GOBO_REQ_Identity: RiIdentity(); break;
+    case GOBO_REQ_Transform:
+    case GOBO_REQ_ConcatTransform: {
+        RtMatrix m;
+        for (int i = 0; i < 16; i++)
+            m[i / 4][i % 4] = a[0].fv[i];
+        if (c->req == GOBO_REQ_Transform)
+            RiTransform(m);
+        else
+            RiConcatTransform(m);
+        break;
+    }
+    case GOBO_REQ_Translate: RiTranslate(a[0].f, a[1].f, a[2].f); break;
+    case GOBO_REQ_Rotate: RiRotate(a[0].f, a[1].f, a[2].f, a[3].f); break;
+    case GOBO_REQ_Scale: RiScale(a[0].f, a[1].f, a[2].f); break;
+    case GOBO_REQ_Perspective: RiPerspective(a[0].f); break;
+    case GOBO_REQ_Skew: RiSkew(a[0].f, a[1].f, a[2].f, a[3].f, a[4].f, a[5].f, a[6].f); break;
+    case GOBO_REQ_TransformBegin: RiTransformBegin(); break;
+    case GOBO_REQ_TransformEnd: RiTransformEnd(); break;
+    case GOBO_REQ_AttributeBegin: RiAttributeBegin(); break;
+    case GOBO_REQ_AttributeEnd: RiAttributeEnd(); break;
+    case GOBO_REQ_CoordinateSystem: RiCoordinateSystem(a[0].s); break;
+    case GOBO_REQ_Declare: RiDeclare(a[0].s, a[1].s); break;
+    case GOBO_REQ_Option: RiOptionV(a[0].s, n, tok, val); break;
+    case GOBO_REQ_LightSource: {
+        if (!s->in_world)
+            break;
+        RtLightHandle h = RiLightSourceV(a[0].s, n, tok, val);
+        int i = light_slot(s, &a[1], 1);
+        if (i >= 0)
+            s->lights[i].h = h;
+        break;
+    }
+    case GOBO_REQ_Illuminate: {
+        int i = light_slot(s, &a[0], 0);
+        if (i >= 0 && s->lights[i].h)
+            RiIlluminate(s->lights[i].h, a[1].i);
+        break;
+    }
+    case GOBO_REQ_WorldBegin:
+        issue_options(s->f, s->to_file);
+        RiWorldBegin();
+        world_camera(s->proj);
+        s->in_world = 1;
+        break;
+    case GOBO_REQ_WorldEnd:
+        if (s->in_world) {
+            issue_object(s->f);
+            RiWorldEnd();
+            s->done = 1;
+        }
+        break;
+    default:
+        break; /* the scene's geometry, shaders, displays: not the preview's */
+    }
+}
+
+static int issue_scene(const pv_frame *f, int to_file, pv_proj *proj, char *err, size_t errlen)
+{
+    static ri_backend_impl impl;
+    impl.name = "slpreview --scene";
+    impl.other = sc_call;
+    scene_rd s;
+    memset(&s, 0, sizeof s);
+    s.f = f;
+    s.to_file = to_file;
+    s.proj = proj;
+    /* RI's defaults until the scene says otherwise */
+    proj->perspective = 0;
+    proj->fov = 90;
+    RtInt rc = ri_rib_parse_file(f->scene, GOBO_RIB_NO_COMMENTS, &impl, &s);
+    if (!s.done) {
+        if (s.in_world) {
+            issue_object(f);
+            RiWorldEnd();
+        }
+        snprintf(err, errlen, "%s: %s", f->scene,
+                 rc ? "could not be read (see the messages above)" : "has no WorldBegin/WorldEnd");
+        return -1;
+    }
+    return 0;
+}
+
+int pv_frame_issue(const pv_frame *f, int to_file, const char *image, pv_proj *proj, char *err,
+                   size_t errlen)
+{
+    pv_proj dummy;
+    if (!proj)
+        proj = &dummy;
+    memset(proj, 0, sizeof *proj);
+    RiFormat(f->cam.width, f->cam.height, 1);
+    if (to_file) {
+        RiDisplay((RtToken)(image ? image : "slpreview.tif"), (RtToken)"file", (RtToken)"rgba",
+                  RI_NULL);
+        RiPixelSamples(4, 4);
+    }
+    if (f->scene)
+        return issue_scene(f, to_file, proj, err, errlen);
+    proj->perspective = 1;
+    proj->fov = f->cam.fov;
+    RtFloat fov = f->cam.fov;
+    RiProjection((RtToken)"perspective", (RtToken)"fov", &fov, RI_NULL);
+    RtMatrix m;
+    for (int i = 0; i < 16; i++)
+        m[i / 4][i % 4] = f->cam.world_to_camera[i];
+    RiTransform(m);
+    issue_options(f, to_file);
+    RiWorldBegin();
+    world_camera(proj);
+    issue_rig(f, f->cam.world_to_camera);
+    issue_object(f);
+    RiWorldEnd();
+    return 0;
 }

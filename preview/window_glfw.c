@@ -3,9 +3,13 @@
  * drag, wheel) and pan (middle drag), keys 1-4 for the object, +/- for the
  * shading rate, R to reload, Esc to quit.
  *
- * Re-shading is progressive: while a slider or the mouse is held the object
- * is diced at 16x the shading rate (a coarse, fast frame), and once it is
- * released the full rate follows.  The .sl (and its includes) is polled
+ * Re-shading is progressive and off the window's thread: a worker thread
+ * renders each request through librender (pv_frame_render) into a back mesh
+ * while the window keeps drawing the last one (an orbit shows at once: the
+ * mesh is re-projected to the camera now).  While a slider or the mouse is
+ * held the object is diced at 16x the shading rate (a coarse, fast frame),
+ * and once it is released the full rate follows.  Requests made while the
+ * worker is busy collapse into the latest.  The .sl (and its includes) is polled
  * twice a second; a failed compile keeps the last good shader on screen and
  * shows the error in the panel.
  *
@@ -25,14 +29,35 @@
 #include "pv_int.h"
 
 #include <GLFW/glfw3.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define COARSE 16.0f
 
+/* The re-shade worker: one request slot (the latest wins), one back mesh. */
+typedef struct worker {
+    pthread_t th;
+    pthread_mutex_t lock;
+    pthread_cond_t cv;
+    int started;
+    int have_req, busy, done, quit;
+    pv_frame req;          /* the pending request (owned while have_req) */
+    int req_full;
+    pv_mesh mesh;          /* what the worker renders into */
+    pv_view view;
+    pv_frame shown;        /* the request the finished mesh came from */
+    int full;              /* it was a full-rate frame */
+    double ms;
+    int rc;
+    char err[2048];
+} worker;
+
 typedef struct win {
     pv_app *app;
+    worker wk;
+    int pending;      /* a request is queued or rendering */
     GLFWwindow *w;
     pv_gl *gl;
     int need_shade;   /* 0 none, 1 coarse, 2 full */
@@ -57,14 +82,136 @@ static void on_error(int code, const char *msg)
     fprintf(stderr, "slpreview: GLFW error %d: %s\n", code, msg);
 }
 
+static void *work(void *p)
+{
+    worker *k = p;
+    pthread_mutex_lock(&k->lock);
+    for (;;) {
+        while (!k->have_req && !k->quit)
+            pthread_cond_wait(&k->cv, &k->lock);
+        if (k->quit)
+            break;
+        pv_frame f = k->req;
+        int full = k->req_full;
+        k->have_req = 0;
+        k->busy = 1;
+        pthread_mutex_unlock(&k->lock);
+        double t0 = pv_now_ms();
+        char err[sizeof k->err];
+        int rc = pv_frame_render(&f, &k->mesh, &k->view, err, sizeof err);
+        double ms = pv_now_ms() - t0;
+        pthread_mutex_lock(&k->lock);
+        pv_frame_free(&k->shown);
+        k->shown = f;
+        k->full = full;
+        k->rc = rc;
+        k->ms = ms;
+        snprintf(k->err, sizeof k->err, "%s", rc < 0 ? err : "");
+        k->busy = 0;
+        k->done = 1;
+    }
+    pthread_mutex_unlock(&k->lock);
+    return NULL;
+}
+
+static int worker_start(worker *k)
+{
+    pv_mesh_init(&k->mesh);
+    if (pthread_mutex_init(&k->lock, NULL) != 0)
+        return -1;
+    if (pthread_cond_init(&k->cv, NULL) != 0) {
+        pthread_mutex_destroy(&k->lock);
+        return -1;
+    }
+    if (pthread_create(&k->th, NULL, work, k) != 0) {
+        pthread_cond_destroy(&k->cv);
+        pthread_mutex_destroy(&k->lock);
+        return -1;
+    }
+    k->started = 1;
+    return 0;
+}
+
+static void worker_stop(worker *k)
+{
+    if (k->started) {
+        pthread_mutex_lock(&k->lock);
+        k->quit = 1;
+        pthread_cond_signal(&k->cv);
+        pthread_mutex_unlock(&k->lock);
+        pthread_join(k->th, NULL);
+        pthread_cond_destroy(&k->cv);
+        pthread_mutex_destroy(&k->lock);
+    }
+    if (k->have_req)
+        pv_frame_free(&k->req);
+    pv_frame_free(&k->shown);
+    pv_mesh_free(&k->mesh);
+}
+
+/* The worker is rendering or has a request: the shader must not change under it. */
+static int worker_idle(worker *k)
+{
+    pthread_mutex_lock(&k->lock);
+    int idle = !k->busy && !k->have_req;
+    pthread_mutex_unlock(&k->lock);
+    return idle;
+}
+
+/* Queues a re-shade of the app as it is now (replacing one not yet started). */
 static void reshade(win *W, int full)
 {
     pv_app *app = W->app;
     float rate = full ? app->shading_rate : app->shading_rate * COARSE;
-    if (pv_app_shade(app, rate) == 0 && app->verbose)
-        fprintf(stderr, "slpreview: re-shade at rate %g: %.1f ms, %ld points\n", rate,
-                app->shade_ms, app->dice.points);
-    W->coarse_shown = !full;
+    pv_frame f;
+    if (pv_frame_snapshot(&f, app, rate) < 0) {
+        snprintf(app->error, sizeof app->error, "out of memory");
+        return;
+    }
+    worker *k = &W->wk;
+    pthread_mutex_lock(&k->lock);
+    if (k->have_req)
+        pv_frame_free(&k->req);
+    k->req = f;
+    k->req_full = full;
+    k->have_req = 1;
+    pthread_cond_signal(&k->cv);
+    pthread_mutex_unlock(&k->lock);
+    W->pending = 1;
+}
+
+/* A finished frame becomes the one on screen (its grids swapped in). */
+static void collect(win *W)
+{
+    worker *k = &W->wk;
+    pv_app *app = W->app;
+    pthread_mutex_lock(&k->lock);
+    if (!k->done) {
+        pthread_mutex_unlock(&k->lock);
+        return;
+    }
+    k->done = 0;
+    if (k->rc == 0) {
+        pv_mesh t = app->mesh, *a = &app->mesh, *b = &k->mesh;
+        /* swap the storage, each keeps its own lock */
+        a->g = b->g, a->n = b->n, a->cap = b->cap, a->points = b->points;
+        a->zmin = b->zmin, a->zmax = b->zmax, a->failed = b->failed;
+        memcpy(a->world_to_camera, b->world_to_camera, sizeof a->world_to_camera);
+        b->g = t.g, b->n = t.n, b->cap = t.cap;
+        app->view = k->view;
+        app->shade_ms = k->ms;
+        pv_app_check_frame(app, &k->shown, &app->mesh);
+        W->coarse_shown = !k->full;
+        if (app->error[0] && strstr(app->error, "re-shade: ") == app->error)
+            app->error[0] = '\0';
+    } else {
+        snprintf(app->error, sizeof app->error, "re-shade: %.2000s", k->err);
+    }
+    if (app->verbose)
+        fprintf(stderr, "slpreview: re-shade at rate %g: %.1f ms, %ld points\n", k->shown.rate,
+                k->ms, app->mesh.points);
+    W->pending = k->busy || k->have_req;
+    pthread_mutex_unlock(&k->lock);
 }
 
 static void screenshot(win *W, const char *path)
@@ -170,7 +317,7 @@ static void script_step(win *W)
         app->shading_rate = (float)atof(a);
         W->need_shade = 2;
     } else if (strcmp(cmd, "reload") == 0) {
-        int r = pv_app_reload(app, 1);
+        int r = pv_app_reload(app, 1); /* the worker is idle: script lines wait for it */
         if (r < 0)
             fprintf(stderr, "slpreview: reload failed, keeping the last good shader:\n%s\n", app->error);
         W->need_shade = 2;
@@ -234,7 +381,7 @@ static void on_key(win *W, int key)
     } else if (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) {
         app->shading_rate = app->shading_rate * 2 < 64 ? app->shading_rate * 2 : 64;
         W->need_shade = 2;
-    } else if (key == GLFW_KEY_R) {
+    } else if (key == GLFW_KEY_R && worker_idle(&W->wk)) {
         if (pv_app_reload(app, 1) < 0)
             fprintf(stderr, "slpreview: %s\n", app->error);
         W->need_shade = 2;
@@ -301,7 +448,7 @@ int pv_window_run(pv_app *app, const char *script)
                         "to render to an image\n");
         return 1;
     }
-    win W;
+    static win W; /* large (the worker's buffers): not on the stack */
     memset(&W, 0, sizeof W);
     W.app = app;
     W.button = -1;
@@ -344,6 +491,15 @@ int pv_window_run(pv_app *app, const char *script)
     }
     if (app->verbose)
         fprintf(stderr, "slpreview: window renderer %s\n", pv_gl_renderer(W.gl));
+    if (worker_start(&W.wk) < 0) {
+        fprintf(stderr, "slpreview: cannot start the re-shade thread\n");
+        pv_gl_destroy(W.gl);
+        glfwDestroyWindow(W.w);
+        glfwTerminate();
+        if (W.script)
+            fclose(W.script);
+        return 1;
+    }
     glfwSetWindowUserPointer(W.w, &W);
     glfwSetKeyCallback(W.w, key_cb);
 #ifdef PV_HAVE_PANEL
@@ -356,10 +512,11 @@ int pv_window_run(pv_app *app, const char *script)
         if (script)
             glfwPollEvents();
         else
-            glfwWaitEventsTimeout(W.need_shade || W.coarse_shown ? 0.0 : 0.25);
+            glfwWaitEventsTimeout(W.need_shade || W.coarse_shown ? 0.0 : W.pending ? 0.01 : 0.25);
         mouse(&W);
+        collect(&W);
         double now = pv_now_ms();
-        if (now - last_poll > 500) {
+        if (now - last_poll > 500 && worker_idle(&W.wk)) {
             last_poll = now;
             int r = pv_app_reload(app, 0);
             if (r == 0)
@@ -397,7 +554,7 @@ int pv_window_run(pv_app *app, const char *script)
 #else
         int held = W.button >= 0 || W.hold;
         char title[256];
-        snprintf(title, sizeof title, "slpreview — %s — %.1f ms/re-shade, %.0f fps%s%s",
+        snprintf(title, sizeof title, "slpreview — %s — %.1f ms/re-shade, %.0f fps%s%.180s",
                  pv_shader_name(app->shader), app->shade_ms, fps, app->error[0] ? " — ERROR: " : "",
                  app->error);
         glfwSetWindowTitle(W.w, title);
@@ -405,14 +562,17 @@ int pv_window_run(pv_app *app, const char *script)
         if (W.need_shade) {
             reshade(&W, W.need_shade == 2 && !held);
             W.need_shade = 0;
-        } else if (W.coarse_shown && !held) {
+        } else if (W.coarse_shown && !held && !W.pending) {
             reshade(&W, 1);
         }
-        pv_gl_draw(W.gl, &app->dice, &app->cam, fw, fh, app->bg);
+        pv_gl_draw(W.gl, &app->mesh, &app->view,
+                   app->scene ? app->mesh.world_to_camera : app->cam.world_to_camera, fw, fh,
+                   app->bg);
 #ifdef PV_HAVE_PANEL
         pv_panel_render();
 #endif
-        if (W.script && !W.need_shade)
+        /* a script line sees the frame it asked for, refined unless held */
+        if (W.script && !W.need_shade && !W.pending && !(W.coarse_shown && !held))
             script_step(&W);
         glfwSwapBuffers(W.w);
         frames++;
@@ -423,6 +583,7 @@ int pv_window_run(pv_app *app, const char *script)
             fps_t0 = now;
         }
     }
+    worker_stop(&W.wk);
 #ifdef PV_HAVE_PANEL
     pv_panel_shutdown();
 #endif

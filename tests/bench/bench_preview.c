@@ -1,87 +1,73 @@
-/* bench_preview.c — slpreview's re-shade time: dice the default sphere and
- * shade it, at 256x256 and 512x512, shading rate 1 (what a slider drag
- * costs once the coarse frame has been shown).
+/* bench_preview.c — slpreview's re-shade time: one frame through librender
+ * (libri's "render" backend, grid sink, nothing sampled) for the default
+ * sphere at 256x256 and 512x512, at shading rate 1 (a full re-shade, what
+ * follows a slider's release) and 16 (the coarse frame shown while it is
+ * held), for plastic and an 8-octave turbulence shader.
  *
- * Prints ms per full re-shade (best and mean of N runs) for each shader it
- * can run: the built-in C plastic always; plastic and an 8-octave turbulence
- * shader on the VM when it is built.  The error column compares the image
- * against a reference shaded at rate 0.25 (4x denser): mean |dCi| over the
- * points of the coarser dicing is not available here, so the figure is the
- * relative difference of the mean Ci over all points (a coarse check that
- * dicing density does not change the look).  --small: one 64x64 run. */
+ * Prints ms per re-shade (best and mean of N runs, wall clock: dicing and
+ * shading in librender, the copy into the mesh) and the shaded points.
+ * --small: one 64x64 run of each.  --threads N: the renderer's threads
+ * (0, the default: one per core). */
 #include "pv_int.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static double mean_ci(const pv_dice *d)
-{
-    double s = 0;
-    long n = 0;
-    for (int g = 0; g < d->ngrids; g++) {
-        const pv_grid *gr = &d->grids[g];
-        for (int i = 0; i < 3 * gr->n; i++)
-            s += gr->Ci[i];
-        n += 3 * gr->n;
-    }
-    return n ? s / n : 0;
-}
-
-static int run(const char *label, const char *path, int size, int runs)
+static int run(const char *label, const char *path, int size, float rate, int runs, int threads)
 {
     pv_app app;
     char err[2048];
-    memset(&app, 0, sizeof app);
-    app.object = PV_SPHERE;
-    app.shading_rate = 1;
+    pv_app_init(&app);
+    app.threads = threads;
     app.shader = pv_shader_load(path, err, sizeof err);
     if (!app.shader) {
-        printf("%-22s %4d  skipped: %s\n", label, size, err);
+        printf("%-24s %4d  %5g  skipped: %s\n", label, size, rate, err);
+        pv_app_finish(&app);
         return 0;
     }
     pv_camera_init(&app.cam, size, size);
     double best = 1e30, sum = 0;
     for (int i = 0; i < runs; i++) {
-        if (pv_app_shade(&app, 1) < 0) {
-            printf("%-22s %4d  error: %s\n", label, size, app.error);
-            pv_shader_destroy(app.shader);
-            pv_dice_finish(&app.dice);
+        if (pv_app_shade(&app, rate) < 0) {
+            printf("%-24s %4d  %5g  error: %s\n", label, size, rate, app.error);
+            pv_app_finish(&app);
             return 1;
         }
         sum += app.shade_ms;
         if (app.shade_ms < best)
             best = app.shade_ms;
     }
-    double m1 = mean_ci(&app.dice);
-    long pts = app.dice.points;
-    pv_app_shade(&app, 0.25f);
-    double mref = mean_ci(&app.dice);
-    printf("%-22s %4d  %8ld  %9.2f  %9.2f  %10.2e\n", label, size, pts, best, sum / runs,
-           mref != 0 ? (m1 - mref) / mref : 0);
-    pv_shader_destroy(app.shader);
-    pv_dice_finish(&app.dice);
+    printf("%-24s %4d  %5g  %8ld  %9.2f  %9.2f\n", label, size, rate, app.mesh.points, best,
+           sum / runs);
+    pv_app_finish(&app);
     return 0;
 }
 
 int main(int argc, char **argv)
 {
-    int small = argc > 1 && strcmp(argv[1], "--small") == 0;
+    int small = 0, threads = 0;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--small") == 0)
+            small = 1;
+        else if (strcmp(argv[i], "--threads") == 0 && i + 1 < argc)
+            threads = atoi(argv[++i]);
+    }
     int sizes[2] = {256, 512}, nsizes = small ? 1 : 2, runs = small ? 1 : 5;
     if (small)
         sizes[0] = 64;
-    printf("shader                 size    points    best ms    mean ms   mean-Ci err\n");
+    const char *root = getenv("GOBO_SOURCE_ROOT");
+    char plastic[2048], turb[2048];
+    snprintf(plastic, sizeof plastic, "%s/shaders/plastic.sl", root ? root : ".");
+    snprintf(turb, sizeof turb, "%s/tests/preview/turb8.sl", root ? root : ".");
+    printf("slpreview re-shade through librender, threads %d (0: one per core)\n", threads);
+    printf("shader                   size   rate    points    best ms    mean ms\n");
     int rc = 0;
-    for (int s = 0; s < nsizes; s++) {
-        rc |= run("plastic (built-in C)", "builtin:plastic", sizes[s], runs);
-        if (pv_shader_uses_vm()) {
-            char p[2048];
-            const char *root = getenv("GOBO_SOURCE_ROOT");
-            snprintf(p, sizeof p, "%s/shaders/plastic.sl", root ? root : ".");
-            rc |= run("plastic (slvm)", p, sizes[s], runs);
-            snprintf(p, sizeof p, "%s/tests/preview/turb8.sl", root ? root : ".");
-            rc |= run("turbulence 8 oct (slvm)", p, sizes[s], runs);
+    for (int s = 0; s < nsizes; s++)
+        for (int r = 0; r < 2; r++) {
+            float rate = r ? 16 : 1;
+            rc |= run("plastic", plastic, sizes[s], rate, runs, threads);
+            rc |= run("turbulence 8 octaves", turb, sizes[s], rate, runs, threads);
         }
-    }
     return rc;
 }

@@ -2,6 +2,14 @@
 # parameter changes, the no-display message and an Xvfb window smoke test.
 if is_variable('slpreview_exe')
   check_py = files('check.py')
+  # librender finds the rig's lights and the roles' plastic among the build's
+  # standard shaders: every test needs them built.
+  pv_shaders = []
+  if is_variable('std_shader_slo')
+    foreach k, t : std_shader_slo
+      pv_shaders += t
+    endforeach
+  endif
   # Under -Db_sanitize: Mesa and X keep state past their destroy calls.
   pv_env = environment({'LSAN_OPTIONS': 'suppressions=' + (meson.current_source_dir() / 'lsan.supp')})
   # The window's GL driver is dlclose'd at exit, so its leaks have no module
@@ -10,7 +18,7 @@ if is_variable('slpreview_exe')
 
   test('preview-unit', executable('test_preview', 'test_preview.c',
       dependencies: [pv_core_dep, test_common_dep]),
-    suite: 'preview', env: pv_env)
+    suite: 'preview', env: pv_env, depends: pv_shaders)
 
   # Goldens (looked at before committing).  Tolerance: llvmpipe is
   # deterministic on one machine, but another Mesa or CPU (SIMD width) may
@@ -24,28 +32,29 @@ if is_variable('slpreview_exe')
       args: [golden_py, 'image', files('golden' / o + '.png'), out,
              '--fail', '0.008', '--failpercent', '1', '--hardfail', '0.5', '--',
              slpreview_exe, '--offscreen', '-o', out, '--object', o, '--size', '256', '256'],
-      suite: 'preview', timeout: 60, env: pv_env)
+      suite: 'preview', timeout: 60, env: pv_env, depends: pv_shaders)
   endforeach
 
   test('preview-param', python3,
     args: [check_py, 'param', slpreview_exe, meson.current_build_dir()],
-    suite: 'preview', timeout: 60, env: pv_env)
+    suite: 'preview', timeout: 60, env: pv_env, depends: pv_shaders)
   test('preview-rib', python3,
     args: [golden_py, 'text', files('rib.txt'), '--', slpreview_exe, '--rib',
            '-p', 'Ks=0.7', '-p', 'specularcolor=1 0 0'],
-    suite: 'preview', env: pv_env)
+    suite: 'preview', env: pv_env, depends: pv_shaders)
   test('preview-nodisplay', python3, args: [check_py, 'nodisplay', slpreview_exe],
-    suite: 'preview', timeout: 30, env: pv_env)
+    suite: 'preview', timeout: 30, env: pv_env, depends: pv_shaders)
   test('preview-window-xvfb', python3,
     args: [check_py, 'window', slpreview_exe, meson.current_build_dir()],
-    suite: 'preview', timeout: 120, is_parallel: false, env: pv_win_env)
+    suite: 'preview', timeout: 120, is_parallel: false, env: pv_win_env,
+    depends: pv_shaders)
 endif
 
 # Hot reload needs the compiler and the VM in-process.
 if is_variable('slpreview_exe') and pv_vm
   test('preview-reload', executable('test_reload', 'test_reload.c',
       dependencies: [pv_core_dep, test_common_dep]),
-    suite: 'preview', timeout: 60, env: pv_env)
+    suite: 'preview', timeout: 60, env: pv_env, depends: pv_shaders)
   # A compiled .slo (the build's standard plastic) gives the default sphere.
   if is_variable('std_shader_slo') and std_shader_slo.has_key('plastic')
     out = meson.current_build_dir() / 'slo_sphere.png'
@@ -54,18 +63,19 @@ if is_variable('slpreview_exe') and pv_vm
              '--fail', '0.008', '--failpercent', '1', '--hardfail', '0.5', '--',
              slpreview_exe, std_shader_slo['plastic'], '--offscreen', '-o', out,
              '--size', '256', '256'],
-      suite: 'preview', timeout: 60, env: pv_env)
+      suite: 'preview', timeout: 60, env: pv_env, depends: pv_shaders)
   endif
   test('preview-window-reload', python3,
     args: [check_py, 'reload', slpreview_exe, meson.current_build_dir()],
-    suite: 'preview', timeout: 180, is_parallel: false, env: pv_win_env)
+    suite: 'preview', timeout: 180, is_parallel: false, env: pv_win_env,
+    depends: pv_shaders)
   # A VM shader in the window and offscreen: the turbulence shader's image.
   test('preview-vm-turb8', python3,
     args: [golden_py, 'image', files('golden/turb8.png'), meson.current_build_dir() / 'turb8.png',
            '--fail', '0.008', '--failpercent', '1', '--hardfail', '0.5', '--',
            slpreview_exe, files('turb8.sl'), '--offscreen', '-o',
            meson.current_build_dir() / 'turb8.png', '--size', '256', '256'],
-    suite: 'preview', timeout: 60, env: pv_env)
+    suite: 'preview', timeout: 60, env: pv_env, depends: pv_shaders)
 endif
 
 # Light and displacement shaders in their roles (on the standard plastic):
@@ -76,34 +86,31 @@ if is_variable('slpreview_exe') and pv_vm
                         '-p', 'coneangle=0.25'],
     'displacement-ripple': [files('ripple.sl')],
   }
+  # librender does not run displacement shaders yet (NOTES-render.md): the
+  # ripple's golden (from the previewer's former own path, looked at) is
+  # expected to fail until it does, and then to pass: should_fail flags it.
+  xfail = {'displacement-ripple': true}
   foreach name, args : roles
     out = meson.current_build_dir() / 'role_' + name + '.png'
     test('preview-role-' + name, python3,
       args: [golden_py, 'image', files('golden' / 'role_' + name + '.png'), out,
              '--fail', '0.008', '--failpercent', '1', '--hardfail', '0.5', '--',
              slpreview_exe] + args + ['--offscreen', '-o', out, '--size', '256', '256'],
-      suite: 'preview', timeout: 60, env: pv_env)
+      should_fail: xfail.get(name, false),
+      suite: 'preview', timeout: 60, env: pv_env, depends: pv_shaders)
   endforeach
 endif
 
 # One shading path: the GL hider's image against rendrib's (librender's
 # dicing, shading and stochastic hider) for the scene slpreview writes.
 if is_variable('slpreview_exe') and pv_vm and is_variable('rendrib')
-  rend_deps = []
-  if is_variable('std_shader_slo')
-    foreach k : ['plastic', 'ambientlight', 'distantlight']
-      if std_shader_slo.has_key(k)
-        rend_deps += std_shader_slo[k]
-      endif
-    endforeach
-  endif
   foreach o : ['sphere', 'torus']
     test('preview-vs-rendrib-' + o, python3,
       args: [check_py, 'rendrib', slpreview_exe, rendrib, meson.current_build_dir(), o],
-      depends: rend_deps, suite: 'preview', timeout: 120, env: pv_env)
+      depends: pv_shaders, suite: 'preview', timeout: 120, env: pv_env)
   endforeach
   test('preview-vs-rendrib-params', python3,
     args: [check_py, 'rendrib', slpreview_exe, rendrib, meson.current_build_dir(), 'sphere',
            '-p', 'Ks=0.9', '-p', 'roughness=0.05', '-p', 'specularcolor=1 0.4 0.2'],
-    depends: rend_deps, suite: 'preview', timeout: 120, env: pv_env)
+    depends: pv_shaders, suite: 'preview', timeout: 120, env: pv_env)
 endif

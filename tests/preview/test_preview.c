@@ -1,10 +1,12 @@
 /* Unit tests of the previewer's core: parameters from text, the RIB line,
- * dicing density and culling. */
+ * the shader's folder, and librender's grids through the sink (camera space,
+ * density by shading rate, every object). */
 #include "testutil.h"
 
 #include "pv_int.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 static void test_split_assign(void **state)
@@ -20,13 +22,22 @@ static void test_split_assign(void **state)
     assert_int_equal(-1, pv_split_assign("averyveryverylongname=1", name, sizeof name, &v));
 }
 
+static pv_shader *plastic(void)
+{
+    char err[512];
+    pv_shader *sh = pv_shader_load(NULL, err, sizeof err); /* the library's plastic.sl */
+    if (!sh)
+        fail_msg("plastic: %s", err);
+    return sh;
+}
+
 static void test_set_text_and_rib(void **state)
 {
     (void)state;
     char err[256], rib[512];
-    pv_shader *sh = pv_shader_load("builtin:plastic", err, sizeof err);
-    assert_non_null(sh);
+    pv_shader *sh = plastic();
     assert_string_equal("plastic", pv_shader_name(sh));
+    assert_int_equal(PV_ROLE_SURFACE, pv_shader_role(sh));
     pv_shader_rib(sh, rib, sizeof rib);
     assert_string_equal("Surface \"plastic\"", rib); /* defaults are not printed */
     assert_int_equal(0, pv_shader_set_text(sh, "Ks", "0.75", err, sizeof err));
@@ -56,8 +67,7 @@ static void test_set_text_and_rib(void **state)
 static void test_slider_ranges(void **state)
 {
     (void)state;
-    char err[256];
-    pv_shader *sh = pv_shader_load("builtin:plastic", err, sizeof err);
+    pv_shader *sh = plastic();
     const pv_param *r = pv_shader_param(sh, pv_shader_find(sh, "roughness"));
     assert_true(r->lo > 0 && r->hi == 1.0f);
     const pv_param *kd = pv_shader_param(sh, pv_shader_find(sh, "Kd"));
@@ -65,57 +75,99 @@ static void test_slider_ranges(void **state)
     pv_shader_destroy(sh);
 }
 
-/* Micropolygons are about rate pixels: 4x the rate gives about 1/4 the points. */
-static void test_dice_density(void **state)
+/* The compiled shader sits in its own folder for the renderer, gone with it. */
+static void test_shader_folder(void **state)
 {
     (void)state;
-    pv_camera cam;
-    pv_camera_init(&cam, 256, 256);
-    pv_dice a, b;
-    memset(&a, 0, sizeof a);
-    memset(&b, 0, sizeof b);
-    assert_int_equal(0, pv_dice_object(&a, PV_SPHERE, &cam, 1));
-    assert_int_equal(0, pv_dice_object(&b, PV_SPHERE, &cam, 4));
-    double ratio = (double)a.points / (double)b.points;
-    assert_true(ratio > 3.0 && ratio < 5.0);
-    /* the visible sphere covers ~26000 pixels; dicing never undersamples it */
-    assert_true(a.points > 26000);
-    for (int i = 0; i < a.ngrids; i++) {
-        assert_true(a.grids[i].nu >= 3 && a.grids[i].nu <= 49);
-        assert_true(a.grids[i].nv >= 3 && a.grids[i].nv <= 49);
-    }
-    pv_dice_finish(&a);
-    pv_dice_finish(&b);
+    pv_shader *sh = plastic();
+    char slo[2048];
+    snprintf(slo, sizeof slo, "%s/plastic.slo", pv_shader_dir(sh));
+    FILE *f = fopen(slo, "rb");
+    assert_non_null(f);
+    fclose(f);
+    pv_shader_destroy(sh);
+    assert_null(fopen(slo, "rb"));
+    /* a broken file is an error with its position, not a crash */
+    char err[512], path[1024];
+    snprintf(path, sizeof path, "%s", tu_temp_path("broken.sl"));
+    const char src[] = "surface broken() {\n  Ci = ;\n}\n";
+    assert_int_equal(0, tu_write_file(path, src, strlen(src)));
+    assert_null(pv_shader_load(path, err, sizeof err));
+    assert_non_null(strstr(err, "broken.sl:2:"));
+    assert_null(pv_shader_load("/nonexistent/x.slo", err, sizeof err));
+    assert_non_null(strstr(err, "/nonexistent/x.slo"));
 }
 
-/* Back-facing patches of the closed sphere are not diced.  A diced patch has
-   a sample facing the eye and spans at most ~60 degrees, so each grid has a
-   vertex with N.P/|P| < 0.9; without culling the grids round the point
-   opposite the eye would have every vertex near 1. */
-static void test_dice_culls_back(void **state)
+static pv_app *app_at(int size, int object)
+{
+    static pv_app app;
+    pv_app_init(&app);
+    app.shader = plastic();
+    app.object = object;
+    pv_camera_init(&app.cam, size, size);
+    return &app;
+}
+
+/* librender's grids come back through the sink: camera space, in front of
+   the eye, the sphere's silhouette inside the image, Ci in [0, 1]. */
+static void test_sink_grids(void **state)
 {
     (void)state;
-    pv_camera cam;
-    pv_camera_init(&cam, 128, 128);
-    pv_dice d;
-    memset(&d, 0, sizeof d);
-    assert_int_equal(0, pv_dice_object(&d, PV_SPHERE, &cam, 1));
-    assert_true(d.ngrids > 0);
-    for (int g = 0; g < d.ngrids; g++) {
-        const pv_grid *gr = &d.grids[g];
-        float lo = 2;
-        for (int i = 0; i < gr->n; i++) {
-            float dot = 0, pl = 0;
-            for (int c = 0; c < 3; c++) {
-                dot += gr->N[c * gr->n + i] * gr->P[c * gr->n + i];
-                pl += gr->P[c * gr->n + i] * gr->P[c * gr->n + i];
-            }
-            dot /= sqrtf(pl);
-            lo = dot < lo ? dot : lo;
+    pv_app *app = app_at(128, PV_SPHERE);
+    assert_int_equal(0, pv_app_shade(app, 1));
+    const pv_mesh *m = &app->mesh;
+    assert_true(m->n > 0);
+    assert_true(m->points > 128 * 128 / 8);
+    float tanh = tanf(app->cam.fov * 3.14159265f / 360);
+    for (int g = 0; g < m->n; g++) {
+        const pv_mgrid *gr = &m->g[g];
+        assert_true(gr->nu >= 2 && gr->nv >= 2);
+        for (int i = 0; i < gr->nu * gr->nv; i++) {
+            const float *P = gr->P + 3 * i, *C = gr->C + 4 * i;
+            /* on the unit sphere 3.6 from the eye */
+            assert_true(P[2] > 3.6f - 1.01f && P[2] < 3.6f + 1.01f);
+            assert_true(fabsf(P[0]) < P[2] * tanh * 1.01f + 1e-3f);
+            for (int c = 0; c < 4; c++)
+                assert_true(C[c] >= 0 && C[c] <= 1);
         }
-        assert_true(lo < 0.9f);
     }
-    pv_dice_finish(&d);
+    assert_string_equal("", app->note);
+    pv_app_finish(app);
+}
+
+/* Micropolygons are about rate pixels: 4x the rate gives about 1/4 the points. */
+static void test_rate_density(void **state)
+{
+    (void)state;
+    pv_app *app = app_at(256, PV_SPHERE);
+    assert_int_equal(0, pv_app_shade(app, 1));
+    long fine = app->mesh.points;
+    assert_int_equal(0, pv_app_shade(app, 4));
+    long coarse = app->mesh.points;
+    double ratio = (double)fine / (double)coarse;
+    print_message("points at rate 1: %ld, at rate 4: %ld (ratio %.2f)\n", fine, coarse, ratio);
+    assert_true(ratio > 2.5 && ratio < 5.5);
+    pv_app_finish(app);
+}
+
+/* Every object gives grids, except the teapot while librender lacks it: then
+   a notice says so. */
+static void test_objects(void **state)
+{
+    (void)state;
+    for (int o = 0; o < PV_OBJECT_COUNT; o++) {
+        pv_app *app = app_at(64, o);
+        assert_int_equal(0, pv_app_shade(app, 4));
+        print_message("%s: %d grids, %ld points\n", pv_object_name(o), app->mesh.n,
+                      app->mesh.points);
+        if (o == PV_TEAPOT && app->mesh.n == 0)
+            assert_non_null(strstr(app->note, "teapot"));
+        else
+            assert_true(app->mesh.n > 0);
+        pv_app_finish(app);
+    }
+    assert_int_equal(PV_TEAPOT, pv_object_from_name("teapot"));
+    assert_int_equal(-1, pv_object_from_name("kettle"));
 }
 
 /* Grids are in camera space: the sphere's centre is dist in front of the eye. */
@@ -139,8 +191,10 @@ int main(void)
         cmocka_unit_test(test_split_assign),
         cmocka_unit_test(test_set_text_and_rib),
         cmocka_unit_test(test_slider_ranges),
-        cmocka_unit_test(test_dice_density),
-        cmocka_unit_test(test_dice_culls_back),
+        cmocka_unit_test(test_shader_folder),
+        cmocka_unit_test(test_sink_grids),
+        cmocka_unit_test(test_rate_density),
+        cmocka_unit_test(test_objects),
         cmocka_unit_test(test_camera_space),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -47,10 +47,7 @@ static void test_reload(void **state)
     assert_int_equal(0, tu_write_file(path, good, strlen(good)));
 
     pv_app app;
-    memset(&app, 0, sizeof app);
-    app.object = PV_SPHERE;
-    app.shading_rate = 1;
-    app.bg[2] = 0.2f;
+    pv_app_init(&app);
     pv_camera_init(&app.cam, 64, 64);
     app.shader = pv_shader_load(path, err, sizeof err);
     if (!app.shader)
@@ -86,8 +83,7 @@ static void test_reload(void **state)
     free(a);
     free(b);
     free(c);
-    pv_dice_finish(&app.dice);
-    pv_shader_destroy(app.shader);
+    pv_app_finish(&app);
 }
 
 int main(void)
