@@ -84,7 +84,9 @@ int geom_build_subdiv(render_build *b, const ri_call *c);
 #define GEOM_TEAPOT_POINTS 306
 extern const int geom_teapot_patch[GEOM_TEAPOT_PATCHES][16]; /* 0-based point indices */
 extern const float geom_teapot_point[GEOM_TEAPOT_POINTS][3];
-/* Geometry "teapot": builds the teapot as pieces (for geom_proc.c's Geometry builder). */
+/* Geometry "teapot": builds the teapot as pieces. */
 int render_geom_teapot(render_build *b, const ri_call *c);
+/* Geometry: "teapot", others reported and skipped (listed in geom_patch.c's table). */
+int geom_build_geometry(render_build *b, const ri_call *c);
 
 #endif

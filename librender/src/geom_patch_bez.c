@@ -195,8 +195,11 @@ static void bez_eval(const render_patch *p, int key, int n, const float *u, cons
   const float *cp = s->cp + b->off + key * s->pstride;
   double wu[GEOM_BEZ_MAXORDER], wv[GEOM_BEZ_MAXORDER];
   for (int q = 0; q < n; q++) {
-    geom_bez_bernstein(b->du, local(u[q], b->su0, b->su1), wu);
-    geom_bez_bernstein(b->dv, local(v[q], b->sv0, b->sv1), wv);
+    /* grids come row by row: v repeats along a row, u from one row to the next */
+    if (q == 0 || u[q] != u[q - 1])
+      geom_bez_bernstein(b->du, local(u[q], b->su0, b->su1), wu);
+    if (q == 0 || v[q] != v[q - 1])
+      geom_bez_bernstein(b->dv, local(v[q], b->sv0, b->sv1), wv);
     double acc[4] = {0, 0, 0, 0};
     const float *c = cp;
     for (int j = 0; j <= b->dv; j++)

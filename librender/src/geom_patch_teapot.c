@@ -185,3 +185,13 @@ int render_geom_teapot(render_build *b, const ri_call *c)
   render_geom_unref(g);
   return err;
 }
+
+int geom_build_geometry(render_build *b, const ri_call *c)
+{
+  const char *type = c->args[0].s ? c->args[0].s : "";
+  if (!strcmp(type, "teapot"))
+    return render_geom_teapot(b, c);
+  render_build_msg(b, RIE_WARNING, "Geometry \"%s\" is not known (\"teapot\" is): skipped",
+                   type);
+  return -1;
+}

@@ -185,11 +185,10 @@ static void on_geometry(void *self, const ri_call *c)
     {GOBO_REQ_PatchMesh, geom_build_patch_mesh},
     {GOBO_REQ_NuPatch, geom_build_nupatch},
     {GOBO_REQ_SubdivisionMesh, geom_build_subdiv},
+    {GOBO_REQ_Geometry, geom_build_geometry},
     {GOBO_REQ_COUNT, NULL},
   };
   render_geom_fn fn = find_builder(builders, c->req);
-  if (c->req == GOBO_REQ_Geometry && c->args[0].s && !strcmp(c->args[0].s, "teapot"))
-    fn = render_geom_teapot;
   if (!fn)
     return;
   fake.built++;

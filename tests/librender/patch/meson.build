@@ -15,4 +15,10 @@ if is_variable('libri_dep')
         dependencies: [libri_dep, test_common_dep, m_dep]),
       suite: ['librender', 'librender-patch'], timeout: 60)
   endforeach
+  bench_programs += [{
+    'name': 'patch',
+    'sources': files('bench_patch.c', 'fake_build.c') + patch_geom_src,
+    'dep': declare_dependency(include_directories: patch_test_inc,
+                              dependencies: [libri_dep, m_dep]),
+  }]
 endif

@@ -523,6 +523,10 @@ static void test_teapot(void **state)
   }
   assert_float_equal(lo, 0, 1e-5);    /* the bottom */
   assert_float_equal(hi, 3.15, 1e-5); /* the knob */
+  fake_reset();
+  fake_rib("Geometry \"kettle\"\n");
+  assert_int_equal(fake.npieces, 0);
+  assert_non_null(strstr(fake.msg, "kettle"));
   fake_end();
 }
 
