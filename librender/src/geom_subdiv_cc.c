@@ -22,6 +22,10 @@
  * "interpolateboundary" (1, or no argument) boundary edges are sharp creases and boundary
  * vertices of two edges corners; 2: creases only; without the tag (or 0) the faces touching
  * the boundary are not rendered, as PRMan does.
+ *
+ * The "bilinear" scheme is the control mesh itself: each quad one bilinear piece, each
+ * n-gon n bilinear squares through its edge midpoints and centroid (tags other than hole
+ * change nothing).
  */
 #include "geom_patch.h"
 
@@ -616,17 +620,12 @@ typedef struct sd_emit {
   int dropped;
 } sd_emit;
 
-static int emit(sd_emit *em, const sd_mesh *m, int f, int deg, const float *vd, const int *idx)
+/* Submits one Bezier patch of degree deg (3: a B-spline grid, 1: bilinear corners) over
+   rect of root square `root`. */
+static int emit_rect(sd_emit *em, int root, const float rect[4], int deg, const float *vd,
+                     const int *idx)
 {
   static const double id2[4] = {1, 0, 0, 1};
-  const float *st = m->fst + 2 * (size_t)m->fstart[f];
-  float rect[4] = {st[0], st[0], st[1], st[1]};
-  for (int k = 1; k < 4; k++) {
-    if (st[2 * k] < rect[0]) rect[0] = st[2 * k];
-    if (st[2 * k] > rect[1]) rect[1] = st[2 * k];
-    if (st[2 * k + 1] < rect[2]) rect[2] = st[2 * k + 1];
-    if (st[2 * k + 1] > rect[3]) rect[3] = st[2 * k + 1];
-  }
   const double *cm = deg == 3 ? em->bspline : id2;
   int ns = deg + 1;
   long i = geom_bez_add(em->set, deg, deg, cm, ns, cm, ns, vd, idx, rect);
@@ -639,7 +638,7 @@ static int emit(sd_emit *em, const sd_mesh *m, int f, int deg, const float *vd, 
         em->dropped++;
         return 0;
       }
-  const sd_root *r = &em->roots[m->froot[f]];
+  const sd_root *r = &em->roots[root];
   render_patch p;
   memset(&p, 0, sizeof p);
   p.cls = &geom_bez_class;
@@ -652,6 +651,59 @@ static int emit(sd_emit *em, const sd_mesh *m, int f, int deg, const float *vd, 
   memcpy(p.vertex, r->vert, sizeof p.vertex);
   p.index = (int)i;
   return render_submit(em->b, &p);
+}
+
+/* Face f of m (a quad) as a piece over its part of its root square. */
+static int emit(sd_emit *em, const sd_mesh *m, int f, int deg, const float *vd, const int *idx)
+{
+  const float *st = m->fst + 2 * (size_t)m->fstart[f];
+  float rect[4] = {st[0], st[0], st[1], st[1]};
+  for (int k = 1; k < 4; k++) {
+    if (st[2 * k] < rect[0]) rect[0] = st[2 * k];
+    if (st[2 * k] > rect[1]) rect[1] = st[2 * k];
+    if (st[2 * k + 1] < rect[2]) rect[2] = st[2 * k + 1];
+    if (st[2 * k + 1] > rect[3]) rect[3] = st[2 * k + 1];
+  }
+  return emit_rect(em, m->froot[f], rect, deg, vd, idx);
+}
+
+/* The "bilinear" scheme: the control mesh itself, each quad bilinear, an n-gon as n
+   bilinear squares through its edge midpoints and centroid. */
+static int emit_bilinear(sd_emit *em, const sd_mesh *m)
+{
+  int dim = m->dim, err = 0;
+  float *q = malloc(sizeof(float) * 4 * ((size_t)dim + 1));
+  if (!q)
+    return -1;
+  static const float unit[4] = {0, 1, 0, 1};
+  for (int f = 0; f < m->nf && !err; f++) {
+    if (!m->flive[f])
+      continue;
+    int n = face_n(m, f), base = m->fstart[f];
+    if (n == 4) {
+      int idx[4] = {m->fv[base], m->fv[base + 1], m->fv[base + 3], m->fv[base + 2]};
+      err = emit_rect(em, m->froot[f], unit, 1, m->vd, idx);
+      continue;
+    }
+    for (int k = 0; k < n && !err; k++) {
+      const float *a = m->vd + (size_t)m->fv[base + k] * dim;
+      const float *nx = m->vd + (size_t)m->fv[base + (k + 1) % n] * dim;
+      const float *pr = m->vd + (size_t)m->fv[base + (k + n - 1) % n] * dim;
+      for (int c = 0; c < dim; c++) {
+        double ctr = 0;
+        for (int j = 0; j < n; j++)
+          ctr += m->vd[(size_t)m->fv[base + j] * dim + c];
+        q[c] = a[c];                                   /* (0,0) vertex k */
+        q[dim + c] = 0.5f * (a[c] + nx[c]);            /* (1,0) edge k */
+        q[2 * dim + c] = 0.5f * (a[c] + pr[c]);        /* (0,1) edge k-1 */
+        q[3 * dim + c] = (float)(ctr / n);             /* (1,1) centre */
+      }
+      static const int idx[4] = {0, 1, 2, 3};
+      err = emit_rect(em, m->froot[f] + k, unit, 1, q, idx);
+    }
+  }
+  free(q);
+  return err;
 }
 
 /* Emits the live faces of m that are regular (and, when last, every live face as bilinear
@@ -811,9 +863,10 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
 {
   const ri_arg *a = c->args;
   const char *scheme = a[0].s ? a[0].s : "";
-  if (strcmp(scheme, "catmull-clark")) {
+  int bilinear = !strcmp(scheme, "bilinear");
+  if (strcmp(scheme, "catmull-clark") && !bilinear) {
     render_build_msg(b, RIE_UNIMPLEMENT, "SubdivisionMesh: unknown scheme \"%s\" "
-                     "(catmull-clark): skipped", scheme);
+                     "(catmull-clark or bilinear): skipped", scheme);
     return -1;
   }
   int nfaces = a[1].n, ncorner = a[2].n, nv = c->count[GOBO_CLASS_VERTEX];
@@ -899,7 +952,7 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
     int n = a[1].iv[f], base = m0.fstart[f];
     m0.froot[f] = r;
     m0.flive[f] = !hole[f];
-    if (ib == 0)
+    if (ib == 0 && !bilinear)
       for (int k = base; k < base + n; k++) {
         int v = m0.fv[k];
         for (int i = m0.vestart[v]; i < m0.vestart[v + 1]; i++)
@@ -939,6 +992,10 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
   /* level 0, then refine what is left */
   cur = m0;
   memset(&m0, 0, sizeof m0);
+  if (bilinear) {
+    err = emit_bilinear(&em, &cur);
+    goto report;
+  }
   for (int level = 0; !err; level++) {
     int nlive = 0;
     err = sd_emit_level(&em, &cur, level, level == MAX_DEPTH);
@@ -968,6 +1025,7 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
       break;
     }
   }
+report:
   if (err)
     render_build_msg(b, RIE_NOMEM, "SubdivisionMesh: out of memory");
   if (em.dropped)

@@ -502,6 +502,29 @@ static void test_bad_input(void **state)
   fake_end();
 }
 
+/* P moving inside MotionBegin/End: one key per position, evaluated apart; the bound holds
+   both. */
+static void test_motion(void **state)
+{
+  (void)state;
+  fake_begin();
+  fake_rib("MotionBegin [0 1]\n"
+           "Patch \"bilinear\" \"P\" [0 0 0  1 0 0  0 1 0  1 1 0]\n"
+           "Patch \"bilinear\" \"P\" [0 0 2  1 0 2  0 1 2  1 1 2]\n"
+           "MotionEnd\n");
+  assert_int_equal(fake.npieces, 1);
+  const render_patch *p = &fake.pieces[0];
+  assert_int_equal(p->geom->npkeys, 2);
+  float u = 0.5f, v = 0.5f, P0[3], P1[3], b[6];
+  p->cls->eval(p, 0, 1, &u, &v, P0);
+  p->cls->eval(p, 1, 1, &u, &v, P1);
+  assert_float_equal(P0[2], 0, 1e-7);
+  assert_float_equal(P1[2], 2, 1e-7);
+  p->cls->bound(p, 0, 1, 0, 1, b);
+  assert_true(b[4] <= 0 && b[5] >= 2);
+  fake_end();
+}
+
 /* Geometry "teapot": 32 Bezier patches from the data set; corners on the table's points. */
 static void test_teapot(void **state)
 {
@@ -543,6 +566,7 @@ int main(void)
     cmocka_unit_test(test_nurbs_circle),
     cmocka_unit_test(test_nurbs_deboor),
     cmocka_unit_test(test_bad_input),
+    cmocka_unit_test(test_motion),
     cmocka_unit_test(test_teapot),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -368,6 +368,26 @@ static void test_ngons(void **state)
   fake_end();
 }
 
+/* The "bilinear" scheme: the mesh itself, boundary faces included; an n-gon's squares meet
+   at its centroid. */
+static void test_bilinear_scheme(void **state)
+{
+  (void)state;
+  fake_begin();
+  fake_rib("SubdivisionMesh \"bilinear\" [4 5] [0 1 2 3  1 4 5 6 2] [] [] [] [] "
+           "\"P\" [0 0 0  1 0 0  1 1 1  0 1 0  2 0 0  3 1 0  2 2 0]\n");
+  assert_int_equal(fake.nri + fake.nerrors, 0);
+  assert_int_equal(fake.npieces, 1 + 5);
+  float P[3];
+  eval_at(0, 0.5f, 0.5f, P);
+  assert_float_equal(P[2], 0.25, 1e-7);
+  eval_at(1, 1, 1, P); /* the pentagon's centroid */
+  assert_float_equal(P[0], (1 + 2 + 3 + 2 + 1) / 5.0, 1e-6);
+  assert_float_equal(P[1], (0 + 0 + 1 + 2 + 1) / 5.0, 1e-6);
+  assert_float_equal(P[2], 1 / 5.0, 1e-6);
+  fake_end();
+}
+
 static void test_bad_input(void **state)
 {
   (void)state;
@@ -411,6 +431,7 @@ int main(void)
     cmocka_unit_test(test_creases),
     cmocka_unit_test(test_hole),
     cmocka_unit_test(test_ngons),
+    cmocka_unit_test(test_bilinear_scheme),
     cmocka_unit_test(test_bad_input),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
