@@ -34,8 +34,7 @@ static int get_points(render_build *b, const ri_call *c, const render_geom *g, i
     pts[k] = render_build_points(b, c, k, nu, nv, &n, &hw[k]);
     if (!pts[k] || n != need) {
       if (pts[k])
-        render_build_msg(b, RIE_ERROR, "%s: %d positions, %d expected", c->info->name, n,
-                         need);
+        render_build_msg(b, RENDER_ERROR, "%d positions, %d expected", n, need);
       for (int i = 0; i <= k; i++)
         free(pts[i]), free(hw[i]), pts[i] = hw[i] = NULL;
       return -1;
@@ -53,20 +52,12 @@ static void free_points(int nk, float **pts, float **hw)
     free(pts[k]), free(hw[k]);
 }
 
-/* A new geom whose data is an empty Bezier set: g, or NULL (reported). */
-static render_geom *new_geom(render_build *b, const ri_call *c)
-{
-  render_geom *g = render_geom_new(b, c, NULL, NULL);
-  if (!g)
-    return NULL;
-  return g;
-}
-
+/* The geom's data: an empty Bezier set (geom_patch.h).  0, or -1 (reported). */
 static int attach_set(render_build *b, render_geom *g, int rational)
 {
   geom_bez_set *s = geom_bez_set_create(g, rational);
   if (!s) {
-    render_build_msg(b, RIE_ERROR, "out of memory");
+    render_build_msg(b, RENDER_ERROR, "out of memory");
     return -1;
   }
   g->data = s;
@@ -119,11 +110,11 @@ static int submit(render_build *b, render_geom *g, long i, const piece_info *pi,
   return render_submit(b, &p);
 }
 
-static void report_dropped(render_build *b, const ri_call *c, int dropped)
+static void report_dropped(render_build *b, int dropped)
 {
   if (dropped)
-    render_build_msg(b, RIE_WARNING, "%s: %d subpatch%s with NaN or infinite positions skipped",
-                     c->info->name, dropped, dropped > 1 ? "es" : "");
+    render_build_msg(b, RENDER_WARNING, "%d subpatch%s with NaN or infinite positions skipped",
+                     dropped, dropped > 1 ? "es" : "");
 }
 
 /* Subpatches of a mesh along one direction (ri-api.md §4), or -1. */
@@ -142,12 +133,11 @@ static int mesh_count(int cubic, int n, int periodic, int step)
 static int build_mesh(render_build *b, const ri_call *c, int cubic, int nu, int uper, int nv,
                       int vper)
 {
-  const char *rn = c->info->name;
   if ((uper || vper) && has_param(c, "Pz")) {
-    render_build_msg(b, RIE_ERROR, "%s: \"Pz\" height fields cannot be periodic", rn);
+    render_build_msg(b, RENDER_ERROR, "\"Pz\" height fields cannot be periodic");
     return -1;
   }
-  render_geom *g = new_geom(b, c);
+  render_geom *g = render_geom_new(b, c, NULL, NULL);
   if (!g)
     return -1;
   int ustep = 1, vstep = 1;
@@ -162,8 +152,8 @@ static int build_mesh(render_build *b, const ri_call *c, int cubic, int nu, int 
   }
   int npu = mesh_count(cubic, nu, uper, ustep), npv = mesh_count(cubic, nv, vper, vstep);
   if (npu < 1 || npv < 1) {
-    render_build_msg(b, RIE_ERROR, "%s: %d x %d control points do not make patches with "
-                     "steps %d, %d", rn, nu, nv, ustep, vstep);
+    render_build_msg(b, RENDER_ERROR, "%d x %d control points do not make patches with "
+                     "steps %d, %d", nu, nv, ustep, vstep);
     render_geom_unref(g);
     return -1;
   }
@@ -177,7 +167,7 @@ static int build_mesh(render_build *b, const ri_call *c, int cubic, int nu, int 
   float *vd = geom_bez_vertex_data(s, g, nu * nv, pts, hw);
   free_points(nk, pts, hw);
   if (!vd) {
-    render_build_msg(b, RIE_ERROR, "%s: out of memory", rn);
+    render_build_msg(b, RENDER_ERROR, "out of memory");
     render_geom_unref(g);
     return -1;
   }
@@ -192,7 +182,7 @@ static int build_mesh(render_build *b, const ri_call *c, int cubic, int nu, int 
       static const float unit[4] = {0, 1, 0, 1};
       long k = geom_bez_add(s, deg, deg, cu, ns, cv, ns, vd, idx, unit);
       if (k < 0) {
-        render_build_msg(b, RIE_ERROR, "%s: out of memory", rn);
+        render_build_msg(b, RENDER_ERROR, "out of memory");
         err = -1;
         break;
       }
@@ -208,7 +198,7 @@ static int build_mesh(render_build *b, const ri_call *c, int cubic, int nu, int 
       err = submit(b, g, k, &in, &dropped);
     }
   free(vd);
-  report_dropped(b, c, dropped);
+  report_dropped(b, dropped);
   render_geom_unref(g);
   return err;
 }
@@ -222,7 +212,7 @@ int geom_build_patch(render_build *b, const ri_call *c)
   else if (!strcmp(t, "bicubic"))
     cubic = 1;
   else {
-    render_build_msg(b, RIE_ERROR, "Patch: unknown type \"%s\"", t);
+    render_build_msg(b, RENDER_ERROR, "unknown type \"%s\"", t);
     return -1;
   }
   return build_mesh(b, c, cubic, cubic ? 4 : 2, 0, cubic ? 4 : 2, 0);
@@ -234,7 +224,7 @@ static int wrap_of(render_build *b, const char *w, const char *dir)
     return 1;
   if (w && !strcmp(w, "nonperiodic"))
     return 0;
-  render_build_msg(b, RIE_ERROR, "PatchMesh: %swrap \"%s\" (periodic or nonperiodic)", dir,
+  render_build_msg(b, RENDER_ERROR, "%swrap \"%s\" (periodic or nonperiodic)", dir,
                    w ? w : "");
   return -1;
 }
@@ -248,7 +238,7 @@ int geom_build_patch_mesh(render_build *b, const ri_call *c)
   else if (!strcmp(t, "bicubic"))
     cubic = 1;
   else {
-    render_build_msg(b, RIE_ERROR, "PatchMesh: unknown type \"%s\"", t);
+    render_build_msg(b, RENDER_ERROR, "unknown type \"%s\"", t);
     return -1;
   }
   int uper = wrap_of(b, c->args[2].s, "u"), vper = wrap_of(b, c->args[4].s, "v");
@@ -264,23 +254,23 @@ static int check_nurbs(render_build *b, int n, int order, const ri_arg *knot, fl
                        float *hi, const char *dir)
 {
   if (order < 1 || n < order) {
-    render_build_msg(b, RIE_ERROR, "NuPatch: n%s = %d, %sorder = %d (need n >= order >= 1)",
+    render_build_msg(b, RENDER_ERROR, "n%s = %d, %sorder = %d (need n >= order >= 1)",
                      dir, n, dir, order);
     return -1;
   }
   if (order > GEOM_BEZ_MAXORDER) {
-    render_build_msg(b, RIE_UNIMPLEMENT, "NuPatch: %sorder %d is above %d", dir, order,
+    render_build_msg(b, RENDER_ERROR, "%sorder %d is above %d", dir, order,
                      GEOM_BEZ_MAXORDER);
     return -1;
   }
   if (knot->n != n + order) {
-    render_build_msg(b, RIE_ERROR, "NuPatch: %d %sknots, n%s + %sorder = %d expected", knot->n,
+    render_build_msg(b, RENDER_ERROR, "%d %sknots, n%s + %sorder = %d expected", knot->n,
                      dir, dir, dir, n + order);
     return -1;
   }
   for (int i = 0; i < knot->n; i++)
     if (!isfinite(knot->fv[i]) || (i > 0 && knot->fv[i] < knot->fv[i - 1])) {
-      render_build_msg(b, RIE_ERROR, "NuPatch: %sknot[%d] = %g %s", dir, i,
+      render_build_msg(b, RENDER_ERROR, "%sknot[%d] = %g %s", dir, i,
                        (double)knot->fv[i],
                        isfinite(knot->fv[i]) ? "decreases" : "is not finite");
       return -1;
@@ -290,7 +280,7 @@ static int check_nurbs(render_build *b, int n, int order, const ri_arg *knot, fl
   if (*lo < a) *lo = a;
   if (*hi > z) *hi = z;
   if (!(*lo < *hi)) {
-    render_build_msg(b, RIE_ERROR, "NuPatch: empty %s range [%g, %g] (knots span [%g, %g])",
+    render_build_msg(b, RENDER_ERROR, "empty %s range [%g, %g] (knots span [%g, %g])",
                      dir, (double)*lo, (double)*hi, (double)a, (double)z);
     return -1;
   }
@@ -332,7 +322,7 @@ int geom_build_nupatch(render_build *b, const ri_call *c)
       check_nurbs(b, nv, vo, &a[7], &vmin, &vmax, "v"))
     return -1;
   const float *uk = a[2].fv, *vk = a[7].fv;
-  render_geom *g = new_geom(b, c);
+  render_geom *g = render_geom_new(b, c, NULL, NULL);
   if (!g)
     return -1;
   int nk = g->npkeys > 0 ? g->npkeys : 1, rational = 0;
@@ -348,7 +338,7 @@ int geom_build_nupatch(render_build *b, const ri_call *c)
   int *idx = malloc(sizeof(int) * uo * vo);
   int err = 0, dropped = 0;
   if (!vd || !cu || !cv || !idx) {
-    render_build_msg(b, RIE_ERROR, "NuPatch: out of memory");
+    render_build_msg(b, RENDER_ERROR, "out of memory");
     err = -1;
   }
   int nsu = nu - uo + 1, nsv = nv - vo + 1; /* spans: uniform items per direction */
@@ -370,7 +360,7 @@ int geom_build_nupatch(render_build *b, const ri_call *c)
       static const float unit[4] = {0, 1, 0, 1};
       long k = geom_bez_add(s, uo - 1, vo - 1, cu, uo, cv, vo, vd, idx, unit);
       if (k < 0) {
-        render_build_msg(b, RIE_ERROR, "NuPatch: out of memory");
+        render_build_msg(b, RENDER_ERROR, "out of memory");
         err = -1;
         break;
       }
@@ -391,7 +381,7 @@ int geom_build_nupatch(render_build *b, const ri_call *c)
     }
   }
   free(vd), free(cu), free(cv), free(idx);
-  report_dropped(b, c, dropped);
+  report_dropped(b, dropped);
   render_geom_unref(g);
   return err;
 }

@@ -139,7 +139,7 @@ int render_geom_teapot(render_build *b, const ri_call *c)
     return -1;
   geom_bez_set *s = geom_bez_set_create(g, 0);
   if (!s) {
-    render_build_msg(b, RIE_NOMEM, "Geometry \"teapot\": out of memory");
+    render_build_msg(b, RENDER_ERROR, "out of memory");
     render_geom_unref(g);
     return -1;
   }
@@ -154,13 +154,13 @@ int render_geom_teapot(render_build *b, const ri_call *c)
   float *vd = NULL;
   for (int i = 0; i < g->npv && !err; i++)
     if (s->pvoff[i] >= 0 && g->pv[i].nitems < GEOM_TEAPOT_POINTS) {
-      render_build_msg(b, RIE_WARNING, "Geometry \"teapot\": vertex variable \"%s\" ignored",
+      render_build_msg(b, RENDER_WARNING, "vertex variable \"%s\" ignored",
                        g->pv[i].name);
       s->pvoff[i] = -1;
     }
   vd = geom_bez_vertex_data(s, g, GEOM_TEAPOT_POINTS, pts, NULL);
   if (!vd) {
-    render_build_msg(b, RIE_NOMEM, "Geometry \"teapot\": out of memory");
+    render_build_msg(b, RENDER_ERROR, "out of memory");
     err = -1;
   }
   static const double id[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
@@ -168,7 +168,7 @@ int render_geom_teapot(render_build *b, const ri_call *c)
   for (int i = 0; i < GEOM_TEAPOT_PATCHES && !err; i++) {
     long k = geom_bez_add(s, 3, 3, id, 4, id, 4, vd, geom_teapot_patch[i], unit);
     if (k < 0) {
-      render_build_msg(b, RIE_NOMEM, "Geometry \"teapot\": out of memory");
+      render_build_msg(b, RENDER_ERROR, "out of memory");
       err = -1;
       break;
     }
@@ -191,7 +191,7 @@ int geom_build_geometry(render_build *b, const ri_call *c)
   const char *type = c->args[0].s ? c->args[0].s : "";
   if (!strcmp(type, "teapot"))
     return render_geom_teapot(b, c);
-  render_build_msg(b, RIE_WARNING, "Geometry \"%s\" is not known (\"teapot\" is): skipped",
+  render_build_msg(b, RENDER_WARNING, "type \"%s\" is not known (\"teapot\" is): skipped",
                    type);
   return -1;
 }

@@ -772,7 +772,7 @@ static int read_tags(render_build *b, const ri_call *c, sd_mesh *m, unsigned cha
     if (!strcmp(tag, "hole")) {
       for (int i = 0; i < ni; i++) {
         if (iv[i] < 0 || iv[i] >= m->nf) {
-          render_build_msg(b, RIE_ERROR, "SubdivisionMesh: hole face %d of %d", (int)iv[i],
+          render_build_msg(b, RENDER_ERROR, "hole face %d of %d", (int)iv[i],
                            m->nf);
           return -1;
         }
@@ -780,7 +780,7 @@ static int read_tags(render_build *b, const ri_call *c, sd_mesh *m, unsigned cha
       }
     } else if (!strcmp(tag, "crease")) {
       if (nfl < 1 || ni < 2) {
-        render_build_msg(b, RIE_ERROR, "SubdivisionMesh: crease with %d vertices and %d "
+        render_build_msg(b, RENDER_ERROR, "crease with %d vertices and %d "
                          "sharpness values (2 or more, and 1)", ni, nfl);
         return -1;
       }
@@ -788,7 +788,7 @@ static int read_tags(render_build *b, const ri_call *c, sd_mesh *m, unsigned cha
         int v0 = iv[i], v1 = iv[i + 1];
         int e = v0 >= 0 && v0 < m->nv && v1 >= 0 && v1 < m->nv ? find_edge(m, v0, v1) : -1;
         if (e < 0) {
-          render_build_msg(b, RIE_ERROR, "SubdivisionMesh: crease: no edge %d-%d", v0, v1);
+          render_build_msg(b, RENDER_ERROR, "crease: no edge %d-%d", v0, v1);
           return -1;
         }
         if (fv[0] > m->esharp[e])
@@ -796,13 +796,13 @@ static int read_tags(render_build *b, const ri_call *c, sd_mesh *m, unsigned cha
       }
     } else if (!strcmp(tag, "corner")) {
       if (nfl != 1 && nfl != ni) {
-        render_build_msg(b, RIE_ERROR, "SubdivisionMesh: corner with %d vertices and %d "
+        render_build_msg(b, RENDER_ERROR, "corner with %d vertices and %d "
                          "sharpness values (1 or one each)", ni, nfl);
         return -1;
       }
       for (int i = 0; i < ni; i++) {
         if (iv[i] < 0 || iv[i] >= m->nv) {
-          render_build_msg(b, RIE_ERROR, "SubdivisionMesh: corner vertex %d of %d",
+          render_build_msg(b, RENDER_ERROR, "corner vertex %d of %d",
                            (int)iv[i], m->nv);
           return -1;
         }
@@ -816,7 +816,7 @@ static int read_tags(render_build *b, const ri_call *c, sd_mesh *m, unsigned cha
                !strcmp(tag, "facevaryingpropagatecorners")) {
       /* facevarying variables are bilinear over each face: nothing to interpolate */
     } else {
-      render_build_msg(b, RIE_WARNING, "SubdivisionMesh: unknown tag \"%s\" ignored", tag);
+      render_build_msg(b, RENDER_WARNING, "unknown tag \"%s\" ignored", tag);
     }
   }
   return 0;
@@ -865,14 +865,14 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
   const char *scheme = a[0].s ? a[0].s : "";
   int bilinear = !strcmp(scheme, "bilinear");
   if (strcmp(scheme, "catmull-clark") && !bilinear) {
-    render_build_msg(b, RIE_UNIMPLEMENT, "SubdivisionMesh: unknown scheme \"%s\" "
+    render_build_msg(b, RENDER_ERROR, "unknown scheme \"%s\" "
                      "(catmull-clark or bilinear): skipped", scheme);
     return -1;
   }
   int nfaces = a[1].n, ncorner = a[2].n, nv = c->count[GOBO_CLASS_VERTEX];
   for (int f = 0; f < nfaces; f++)
     if (a[1].iv[f] < 3) {
-      render_build_msg(b, RIE_ERROR, "SubdivisionMesh: face %d has %d vertices", f,
+      render_build_msg(b, RENDER_ERROR, "face %d has %d vertices", f,
                        (int)a[1].iv[f]);
       return -1;
     }
@@ -882,7 +882,7 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
     int start = end - a[1].iv[f - 1];
     int next = k + 1 < end ? k + 1 : start;
     if (a[2].iv[k] < 0 || a[2].iv[k] >= nv || a[2].iv[k] == a[2].iv[next]) {
-      render_build_msg(b, RIE_ERROR, "SubdivisionMesh: face %d: vertex %d %s", f - 1,
+      render_build_msg(b, RENDER_ERROR, "face %d: vertex %d %s", f - 1,
                        (int)a[2].iv[k], a[2].iv[k] == a[2].iv[next] ? "repeated" : "out of range");
       return -1;
     }
@@ -892,7 +892,7 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
     return -1;
   geom_bez_set *set = geom_bez_set_create(g, 0);
   if (!set) {
-    render_build_msg(b, RIE_NOMEM, "SubdivisionMesh: out of memory");
+    render_build_msg(b, RENDER_ERROR, "out of memory");
     render_geom_unref(g);
     return -1;
   }
@@ -903,6 +903,8 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
   for (int k = 0; k < nk && !err; k++) {
     int n = 0;
     pts[k] = render_build_points(b, c, k, 0, 0, &n, NULL);
+    if (pts[k] && n != nv)
+      render_build_msg(b, RENDER_ERROR, "%d positions, %d expected", n, nv);
     if (!pts[k] || n != nv)
       err = -1;
   }
@@ -915,7 +917,7 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
     free(pts[k]);
   if (err || !vd || !hole || mesh_alloc(&m0, set->dim, nv, nfaces, ncorner)) {
     if (!err)
-      render_build_msg(b, RIE_NOMEM, "SubdivisionMesh: out of memory");
+      render_build_msg(b, RENDER_ERROR, "out of memory");
     err = -1;
     goto done;
   }
@@ -931,7 +933,7 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
   memcpy(m0.fv, a[2].iv, sizeof(int) * (size_t)ncorner);
   roots = malloc(sizeof *roots * ((size_t)nroots + 1));
   if (!roots || sd_topology(&m0) || extend_items(g, c, ngon_items)) {
-    render_build_msg(b, RIE_NOMEM, "SubdivisionMesh: out of memory");
+    render_build_msg(b, RENDER_ERROR, "out of memory");
     err = -1;
     goto done;
   }
@@ -1027,9 +1029,9 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
   }
 report:
   if (err)
-    render_build_msg(b, RIE_NOMEM, "SubdivisionMesh: out of memory");
+    render_build_msg(b, RENDER_ERROR, "out of memory");
   if (em.dropped)
-    render_build_msg(b, RIE_WARNING, "SubdivisionMesh: %d pieces with NaN or infinite "
+    render_build_msg(b, RENDER_WARNING, "%d pieces with NaN or infinite "
                      "positions skipped", em.dropped);
 done:
   mesh_free(&m0), mesh_free(&cur), mesh_free(&next);

@@ -131,7 +131,7 @@ float *render_build_points(render_build *b, const ri_call *c, int key, int nu, i
     }
     free(out), free(w);
   }
-  render_build_msg(b, RIE_MISSINGDATA, "%s: no positions", c->info->name);
+  render_build_msg(b, RENDER_ERROR, "%s: no positions", c->info->name);
   return NULL;
 }
 
@@ -155,7 +155,7 @@ void render_build_msg(render_build *b, int severity, const char *fmt, ...)
   vsnprintf(fake.msg, sizeof fake.msg, fmt, ap);
   va_end(ap);
   fake.nmsg++;
-  if (severity >= RIE_ERROR)
+  if (severity >= RENDER_ERROR)
     fake.nerrors++;
 }
 
