@@ -605,8 +605,12 @@ struct render_shade_thread {
   render_material *m;
   render_shade_grid *g;
   slvm_exec *surf_ex, *atmo_ex, *disp_ex; /* ran (or running) on g */
-  const render_shade_grid *disp_g;        /* the grid disp_ex last ran on */
+  /* the grid disp_ex last ran on: its material, size and a hash of the displaced P (the
+     pipeline may shade a copy of the grid, at another address) */
   const render_material *disp_m;
+  int disp_n;
+  uint64_t disp_hash;
+  int disp_valid;                         /* set in shade when g is that grid */
   float *scratch;                         /* displacement: P before, normals */
   size_t nscratch;
   float zero3[3], ncomps, dtime;
@@ -709,7 +713,7 @@ static int host_message(void *user, const char *which, void *light, const char *
   else if (!strcmp(which, "atmosphere") || !strcmp(which, "incident"))
     src = sl->si->kind == SLO_VOLUME ? NULL : t->atmo_ex; /* the eye ray's volume */
   else if (!strcmp(which, "displacement"))
-    src = t->disp_g == t->g && t->disp_m == t->m ? t->disp_ex : NULL;
+    src = t->disp_valid ? t->disp_ex : NULL;
   /* "opposite": the interior, which only traced rays would enter (there are none) */
   if (!src) return 0;
   return slvm_exec_read_param(src, param, type, count, n, mask, f, s, varying);
@@ -862,9 +866,7 @@ static int host_option(void *user, const char *name, slvm_type type, int count, 
 static void host_print(void *user, const char *text)
 {
   (void)user;
-  fputs(text, stdout);
-  size_t l = strlen(text);
-  if (l == 0 || text[l - 1] != '\n') fputc('\n', stdout);
+  fputs(text, stdout); /* printf's own newlines */
 }
 
 /* This thread's exec of si for nu x nv grids (made or remade when the size changes). */
@@ -1004,6 +1006,15 @@ static void begin(render_shade_thread *t, render_material *m, render_shade_grid 
   t->dtime = cam ? cam->shutter[1] - cam->shutter[0] : 0;
 }
 
+/* FNV-1a over the bits of n floats: recognises the grid that was just displaced. */
+static uint64_t hash_floats(const float *f, int n)
+{
+  const unsigned char *b = (const unsigned char *)f;
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (size_t i = 0; i < sizeof(float) * (size_t)n; i++) h = (h ^ b[i]) * 0x100000001b3ull;
+  return h;
+}
+
 /* Central differences of P along u and v (one-sided at the edges) crossed, at point k. */
 static void fd_cross(const float *P, int n, int nu, int nv, int i, int j, double out[3])
 {
@@ -1072,7 +1083,7 @@ int render_material_displace(render_material *m, render_shade_thread *t, render_
     memcpy(P0, g->P, sizeof(float) * 3 * n);
     rc = run(t, m->disp, g, &t->disp_ex, "displacement shader");
     if (rc == 0) {
-      t->disp_g = g, t->disp_m = m;
+      t->disp_m = m, t->disp_n = n, t->disp_hash = hash_floats(g->P, 3 * n);
       if (memcmp(P0, g->P, sizeof(float) * 3 * n) && g->Ng)
         displaced_ng(P0, g->P, g->Ng, g->nu, g->nv, (unsigned char *)(P0 + 3 * n));
     } else {
@@ -1120,7 +1131,7 @@ static void fill_aovs(render_shade_thread *t, const render_material *m, render_s
     int nc = o->aov_size[k];
     slvm_type type = nc == 3 ? SLVM_T_COLOR : SLVM_T_FLOAT;
     slvm_exec *src[3] = {m->atmo ? t->atmo_ex : NULL, m->surf ? t->surf_ex : NULL,
-                         t->disp_g == g && t->disp_m == m ? t->disp_ex : NULL};
+                         t->disp_valid ? t->disp_ex : NULL};
     int done = 0, varying = 0;
     for (int i = 0; i < 3 && !done; i++)
       if (src[i]) done = slvm_exec_read_param(src[i], name, type, 1, n, NULL, dst, NULL, &varying);
@@ -1142,6 +1153,8 @@ int render_material_shade(render_material *m, render_shade_thread *t, render_sha
   if (!m || !t || !g || !g->Ci || !g->Oi) return -1;
   begin(t, m, g);
   int n = g->n, rc = 0;
+  t->disp_valid = m->disp && t->disp_m == m && t->disp_n == n &&
+                  t->disp_hash == hash_floats(g->P, 3 * n);
   if (m->surf) {
     for (int c = 0; c < 3; c++)
       for (int k = 0; k < n; k++) {
@@ -1157,7 +1170,7 @@ int render_material_shade(render_material *m, render_shade_thread *t, render_sha
   fill_aovs(t, m, g);
   t->m = NULL, t->g = NULL;
   t->surf_ex = t->atmo_ex = NULL;
-  t->disp_g = NULL, t->disp_m = NULL;
+  t->disp_m = NULL, t->disp_valid = 0;
   return rc;
 }
 

@@ -68,18 +68,21 @@ void render_surface_end(render_surface *r);
  *   not wanted).  sides: Sides (1 or 2).  Globals not in needs are never read.
  *
  * Threads: render_material_get, _needs, _var, _displaces and _displacement_bound may be
- * called from any thread; a render_shade_thread is used by one thread at a time, and
- * displace and shade of one grid must use the same one (the surface reads the
- * displacement shader's outputs through message passing). */
+ * called from any thread; a render_shade_thread is used by one thread at a time.
+ *
+ * Message passing: a surface's displacement("name", v) sees the displacement shader's
+ * outputs only when render_material_shade of the grid follows its
+ * render_material_displace on the same thread with no other displace in between (the
+ * grid is recognised by its material, size and displaced P, so a copy will do);
+ * otherwise it answers 0 and v stays.  Lights' surface(), lightsource(), atmosphere()
+ * (surface() from the atmosphere) always work. */
 typedef struct render_material render_material;
 typedef struct render_shade_thread render_shade_thread;
 
 /* The material of snapshot st (cached by the pointer); NULL only without memory (no
    surface shader, or one that does not load: the headlight shades).  cam: the frame's
    camera (the first call's is kept: "world", "screen", "NDC", "raster" spaces, options).
-   It takes a reference to st (released by render_shaders_destroy): as any
-   ri_state_ref, it must not run while another thread refs or unrefs the same snapshot,
-   so call it where the pipeline handles snapshots (e.g. when it makes the geom). */
+   It takes a reference to st (released by render_shaders_destroy). */
 render_material *render_material_get(render_shaders *s, const ri_state *st,
                                      const render_camera *cam);
 /* The globals to fill: bits 1u << SLVM_G_* (slvm/slo.h).  Only what a shader reads (and

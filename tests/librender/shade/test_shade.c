@@ -466,6 +466,26 @@ static void test_messages(void **state)
   /* shading alone: the displacement shader did not run on this grid */
   assert_int_equal(0, render_material_shade(m, t, &tg.g));
   for (int k = 0; k < n; k++) NEAR(-1, tg.g.aov[A_RATE][k], 0);
+  /* as the pipeline does: displace, then shade a fresh grid holding the displaced P */
+  tgrid copy, other;
+  tg_init(&copy, 5, 3);
+  tg_init(&other, 5, 3);
+  tg_init(&tg, 5, 3);
+  assert_int_equal(0, render_material_displace(m, t, &tg.g));
+  memcpy(copy.g.P, tg.g.P, sizeof(float) * 3 * n);
+  assert_int_equal(0, render_material_shade(m, t, &copy.g));
+  for (int k = 0; k < n; k++) NEAR(0.5 * copy.g.u[k], copy.g.aov[A_RATE][k], 1e-6);
+  /* another grid displaced in between: the first one's values are gone, not mixed up */
+  tg_finish(&tg);
+  tg_init(&tg, 5, 3);
+  assert_int_equal(0, render_material_displace(m, t, &tg.g));
+  for (int k = 0; k < 3 * n; k++) other.g.P[k] += 1;
+  assert_int_equal(0, render_material_displace(m, t, &other.g));
+  memcpy(copy.g.P, tg.g.P, sizeof(float) * 3 * n);
+  assert_int_equal(0, render_material_shade(m, t, &copy.g));
+  for (int k = 0; k < n; k++) NEAR(-1, copy.g.aov[A_RATE][k], 0);
+  tg_finish(&copy);
+  tg_finish(&other);
   memcpy(f.opt.aov_name, keep, sizeof keep);
   tg_finish(&tg);
   render_shade_thread_destroy(t);
