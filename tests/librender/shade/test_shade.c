@@ -470,6 +470,7 @@ static void test_messages(void **state)
   tgrid copy, other;
   tg_init(&copy, 5, 3);
   tg_init(&other, 5, 3);
+  tg_finish(&tg);
   tg_init(&tg, 5, 3);
   assert_int_equal(0, render_material_displace(m, t, &tg.g));
   memcpy(copy.g.P, tg.g.P, sizeof(float) * 3 * n);
