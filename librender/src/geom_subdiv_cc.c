@@ -950,17 +950,21 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
   for (int k = 0; k < ncorner; k++)
     m0.fsharp[k] = m0.enf[m0.fe[k]] == 2 ? m0.esharp[m0.fe[k]] : 0;
   int nvary = c->count[GOBO_CLASS_VARYING], nfvary = c->count[GOBO_CLASS_FACEVARYING];
+  int nboundary = 0, nlive0 = 0;
   for (int f = 0, r = 0, item = 0; f < nfaces; f++) {
     int n = a[1].iv[f], base = m0.fstart[f];
     m0.froot[f] = r;
     m0.flive[f] = !hole[f];
-    if (ib == 0 && !bilinear)
+    if (ib == 0 && !bilinear && m0.flive[f]) {
       for (int k = base; k < base + n; k++) {
         int v = m0.fv[k];
         for (int i = m0.vestart[v]; i < m0.vestart[v + 1]; i++)
           if (m0.enf[m0.vedge[i]] == 1)
             m0.flive[f] = 0; /* touches the boundary: not rendered without the tag */
       }
+      nboundary += !m0.flive[f];
+    }
+    nlive0 += m0.flive[f];
     if (n == 4) {
       static const float unit[8] = {0, 0, 1, 0, 1, 1, 0, 1};
       memcpy(m0.fst + 2 * (size_t)base, unit, sizeof unit);
@@ -986,6 +990,9 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
       item += n + 1;
     }
   }
+  if (nlive0 == 0 && nboundary > 0)
+    render_build_msg(b, RENDER_WARNING, "every face touches the boundary: nothing is rendered "
+                     "without \"interpolateboundary\"");
   sd_emit em = {b, g, set, roots, {0}, 0};
   static const float bspline[16] = {-1 / 6.f, 3 / 6.f, -3 / 6.f, 1 / 6.f, 3 / 6.f, -6 / 6.f,
                                     3 / 6.f, 0, -3 / 6.f, 0, 3 / 6.f, 0, 1 / 6.f, 4 / 6.f,

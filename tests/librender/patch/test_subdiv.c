@@ -421,6 +421,93 @@ static void test_bad_input(void **state)
   fake_end();
 }
 
+static unsigned rnd_state = 99;
+static int rnd_int(int n)
+{
+  rnd_state = rnd_state * 1103515245u + 12345u;
+  return (int)((rnd_state >> 8) % (unsigned)n);
+}
+
+/* Random meshes over few vertices (repeated and crossing faces, non-manifold edges, random
+   tags): every call ends with pieces or a message, and every piece evaluates finite inside
+   its bound.  Deterministic. */
+static void test_random_meshes(void **state)
+{
+  (void)state;
+#define RND(n) rnd_int(n)
+  int accepted = 0, built = 0;
+  for (int round = 0; round < 60; round++) {
+    char rib[8192];
+    int nf = 1 + RND(6), nvert = 4 + RND(5), n = 0;
+    int sizes[8], total = 0;
+    n += snprintf(rib + n, sizeof rib - n, "SubdivisionMesh \"%s\" [",
+                  RND(5) ? "catmull-clark" : "bilinear");
+    for (int f = 0; f < nf; f++) {
+      sizes[f] = 3 + RND(3);
+      total += sizes[f];
+      n += snprintf(rib + n, sizeof rib - n, "%d ", sizes[f]);
+    }
+    n += snprintf(rib + n, sizeof rib - n, "] [");
+    int maxv = 0;
+    for (int f = 0; f < nf; f++) {
+      int prev = -1, first = -1;
+      for (int k = 0; k < sizes[f]; k++) {
+        int v = RND(nvert);
+        if (v == prev || (k == sizes[f] - 1 && v == first))
+          v = (v + 1) % nvert;
+        if (k == sizes[f] - 1 && v == first)
+          v = (v + 1) % nvert;
+        if (k == 0)
+          first = v;
+        prev = v;
+        if (v > maxv)
+          maxv = v;
+        n += snprintf(rib + n, sizeof rib - n, "%d ", v);
+      }
+    }
+    static const char *tags[] = {
+      "[\"interpolateboundary\"] [1 0] [2] []",
+      "[\"interpolateboundary\"] [0 0] [] []",
+      "[\"crease\"] [2 1] [0 1] [2.5]",
+      "[\"corner\" \"hole\"] [1 1 1 0] [2 0] [4]",
+      "[\"interpolateboundary\" \"crease\"] [1 0 3 1] [2 0 1 2] [0.5]",
+    };
+    n += snprintf(rib + n, sizeof rib - n, "] %s \"P\" [", tags[RND(5)]);
+    for (int v = 0; v < (maxv + 1) * 3; v++)
+      n += snprintf(rib + n, sizeof rib - n, "%d ", RND(5) - 2);
+    snprintf(rib + n, sizeof rib - n, "] \"facevarying float fv\" [");
+    n = (int)strlen(rib);
+    for (int k = 0; k < total; k++)
+      n += snprintf(rib + n, sizeof rib - n, "%d ", k);
+    snprintf(rib + n, sizeof rib - n, "]\n");
+    fake_begin();
+    fake_rib(rib);
+    if (!(fake.npieces > 0 || fake.nmsg + fake.nri > 0) && !strstr(rib, "hole"))
+      fail_msg("nothing and no message for %s", rib);
+    accepted += fake.nri == 0;
+    built += fake.npieces > 0;
+    for (int i = 0; i < fake.npieces; i++) {
+      const render_patch *p = &fake.pieces[i];
+      float b[6], P[3];
+      p->cls->bound(p, p->u0, p->u1, p->v0, p->v1, b);
+      for (int a = 0; a <= 2; a++) {
+        float u = p->u0 + (p->u1 - p->u0) * a / 2, v = p->v1 - (p->v1 - p->v0) * a / 2;
+        p->cls->eval(p, 0, 1, &u, &v, P);
+        for (int k = 0; k < 3; k++)
+          assert_true(isfinite(P[k]) && P[k] >= b[2 * k] && P[k] <= b[2 * k + 1]);
+      }
+      int fvi = render_geom_find_pv(p->geom, "fv");
+      if (fvi >= 0)
+        for (int k = 0; k < 4; k++)
+          assert_true(p->facevarying[k] >= 0 && p->facevarying[k] < p->geom->pv[fvi].nitems);
+    }
+    fake_end();
+  }
+  print_message("random meshes: %d of 60 past libri, %d with pieces\n", accepted, built);
+  assert_true(accepted >= 50 && built >= 20); /* the rounds reach the builder */
+#undef RND
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -433,6 +520,7 @@ int main(void)
     cmocka_unit_test(test_ngons),
     cmocka_unit_test(test_bilinear_scheme),
     cmocka_unit_test(test_bad_input),
+    cmocka_unit_test(test_random_meshes),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
