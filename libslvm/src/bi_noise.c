@@ -19,6 +19,8 @@
 
 #include <math.h>
 #include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
 
 uint32_t slvm_hash32(uint32_t a, uint32_t b)
 {
@@ -441,11 +443,98 @@ BI_FORWARD(bi_noise, family, FAM_NOISE)
 BI_FORWARD(bi_pnoise, family, FAM_PNOISE)
 BI_FORWARD(bi_cellnoise, family, FAM_CELL)
 
-/* random(): uniform in [0, 1) per component and point.  Each call takes a
-   fresh 32-bit stream number from a process-wide counter (the only shared
-   state of the builtins, under a mutex: random() is "not repeatable" by
-   the spec, and a counter per call keeps two calls, or two iterations of a
-   loop, from returning the same numbers). */
+/* random(): uniform in [0, 1) per component and point, the same numbers for
+   the same scene whatever the thread count or the order grids are shaded in.
+   A value is a hash of
+     - the run: the exec and its grid (n and P at three points, so the
+       renderer computes P when a shader calls random: bi_table.c), and k,
+       the number of random() calls this run has made before (two calls, or
+       two iterations of a loop, differ);
+     - the point: its index and its P;
+     - the component.
+   A uniform result (`uniform float r = random()`, slc's CONTEXT rows) takes
+   one number per grid.  The run counts live in a small per-thread table,
+   one entry per exec seen lately: a light's run during the surface's
+   illuminance has its own count and does not reset the surface's.  Known
+   limit: two runs in a row of one exec over bit-identical P are taken for
+   one run (the second continues the count). */
+typedef struct rnd_run {
+    const slvm_exec *ex;
+    uint32_t grid;       /* hash of the grid the exec runs */
+    uint32_t k;          /* random() calls made in that run */
+} rnd_run;
+
+#define RND_RUNS 8
+typedef struct rnd_state {
+    rnd_run run[RND_RUNS];
+    unsigned next;       /* slot the next new exec replaces */
+} rnd_state;
+
+static pthread_key_t rnd_key;
+static pthread_once_t rnd_once = PTHREAD_ONCE_INIT;
+static int rnd_key_ok;
+
+static void rnd_key_init(void) { rnd_key_ok = pthread_key_create(&rnd_key, free) == 0; }
+
+static uint32_t fbits(float x)
+{
+    uint32_t u;
+    memcpy(&u, &x, sizeof u);
+    return u;
+}
+
+/* P of point i (component c), zero when P is not bound. */
+static float pos(const slvm_val *P, int i, int c, int n)
+{
+    if (!P || !P->f)
+        return 0;
+    return P->f[(size_t)c * (P->varying ? (size_t)n : 1u) + (P->varying ? (size_t)i : 0u)];
+}
+
+static uint32_t grid_key(const slvm_exec *ex, const slvm_val *P)
+{
+    int n = ex->n, at[3] = {0, n / 2, n - 1};
+    uint32_t h = slvm_hash32(0x67726964u, (uint32_t)n);
+    for (int j = 0; j < 3; j++)
+        for (int c = 0; c < 3; c++)
+            h = slvm_hash32(h, fbits(pos(P, at[j], c, n)));
+    return h;
+}
+
+/* The stream of this call: (grid, k) of the exec's run, k advanced. */
+static uint32_t run_stream(const slvm_exec *ex, uint32_t grid)
+{
+    static uint32_t fallback;   /* no thread-local storage: still the same sequence each process */
+    pthread_once(&rnd_once, rnd_key_init);
+    rnd_state *st = rnd_key_ok ? pthread_getspecific(rnd_key) : NULL;
+    if (!st && rnd_key_ok) {
+        st = calloc(1, sizeof *st);
+        if (st && pthread_setspecific(rnd_key, st) != 0) {
+            free(st);
+            st = NULL;
+        }
+    }
+    if (!st)
+        return slvm_hash32(grid, fallback++);
+    rnd_run *r = NULL;
+    for (int j = 0; j < RND_RUNS; j++)
+        if (st->run[j].ex == ex)
+            r = &st->run[j];
+    if (!r) {
+        r = &st->run[st->next];
+        st->next = (st->next + 1) % RND_RUNS;
+        r->ex = ex;
+        r->grid = grid + 1;   /* anything but grid: a new run */
+    }
+    if (r->grid != grid) {
+        r->grid = grid;
+        r->k = 0;
+    }
+    return slvm_hash32(grid, r->k++);
+}
+
+/* Kept for bi_kernels.h's declaration: a process-wide counter, no longer
+   what random() uses (its numbers depended on the order threads ran). */
 static pthread_mutex_t random_lock = PTHREAD_MUTEX_INITIALIZER;
 static uint32_t random_stream;
 
@@ -465,11 +554,21 @@ float slvm_random_at(uint32_t stream, uint32_t point, uint32_t comp)
 
 void bi_random(slvm_exec *ex, slvm_val *ret, const slvm_val *args, int nargs)
 {
-    int nc = bi_ncomp(ret);
-    uint32_t stream = slvm_random_stream();
+    int nc = bi_ncomp(ret), n = ex->n;
+    const slvm_val *P = slvm_exec_global(ex, SLVM_G_P);
+    uint32_t stream = run_stream(ex, grid_key(ex, P));
     (void)args, (void)nargs;
+    if (!ret->varying) {
+        for (int c = 0; c < nc; c++)
+            bi_c(ex, ret, c)[0] = slvm_random_at(stream, 0xFFFFFFFFu, (uint32_t)c);
+        return;
+    }
     for (int c = 0; c < nc; c++) {
         float *r = bi_c(ex, ret, c);
-        BI_FOR(ex, ret, i) r[i] = slvm_random_at(stream, (uint32_t)i, (uint32_t)c);
+        BI_FOR(ex, ret, i) {
+            uint32_t pt = slvm_hash32((uint32_t)i, fbits(pos(P, i, 0, n)));
+            pt = slvm_hash32(slvm_hash32(pt, fbits(pos(P, i, 1, n))), fbits(pos(P, i, 2, n)));
+            r[i] = slvm_random_at(stream, pt, (uint32_t)c);
+        }
     }
 }

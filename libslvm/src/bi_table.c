@@ -51,7 +51,7 @@ const slvm_builtin *slvm_builtin_find(const char *proto)
    the .slo's "globals read" set makes the renderer compute them: the
    derivative family steps by du/dv (u/v where du is 0), calculatenormal
    and faceforward's 2-argument form read Ng (and N as a fallback), the
-   lighting functions read what illuminance reads. */
+   lighting functions read what illuminance reads, random() seeds from P. */
 uint32_t slvm_builtin_implicit_reads(const char *proto)
 {
     slvm_proto p;
@@ -68,5 +68,7 @@ uint32_t slvm_builtin_implicit_reads(const char *proto)
     if (strcmp(p.name, "ambient") == 0 || strcmp(p.name, "diffuse") == 0 ||
         strcmp(p.name, "specular") == 0 || strcmp(p.name, "phong") == 0)
         r |= (1u << SLVM_G_P) | (1u << SLVM_G_N) | (1u << SLVM_G_L) | (1u << SLVM_G_CL);
+    if (strcmp(p.name, "random") == 0)
+        r |= 1u << SLVM_G_P;
     return r;
 }

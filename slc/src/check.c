@@ -471,6 +471,61 @@ static slc_var *lookup_var(checker *k, slc_node *e)
     return NULL;
 }
 
+/* 1 when e is varying only through CONTEXT builtins (random) whose arguments
+   are uniform; then marks those calls uniform and the path to them: a value
+   stored into a uniform variable takes one random number per grid (Aqsis's
+   randgrid: `uniform color c = color(random(), random(), random())`). */
+static int soften(checker *k, slc_node *e, int apply)
+{
+    if (!e || !e->varying)
+        return 1;
+    switch (e->kind) {
+    case N_CALL:
+        if (e->builtin < 0 || e->callee || !(k->bt->rows[e->builtin].flags & SLVM_BIF_CONTEXT))
+            return 0;
+        for (slc_node *a = e->list; a; a = a->next)
+            if (a->varying)
+                return 0;
+        if (apply) {
+            e->forced_uniform = 1;
+            e->varying = 0;
+        }
+        return 1;
+    case N_TRIPLE:
+        for (slc_node *a = e->list; a; a = a->next)
+            if (!soften(k, a, apply))
+                return 0;
+        break;
+    case N_NEG:
+    case N_CAST:
+        if (!soften(k, e->a, apply))
+            return 0;
+        break;
+    case N_BIN:
+        if (!soften(k, e->a, apply) || !soften(k, e->b, apply))
+            return 0;
+        break;
+    default:
+        return 0;
+    }
+    if (apply)
+        e->varying = 0;
+    return 1;
+}
+
+/* A varying rhs for a uniform target: softened when only random() makes it
+   varying (soften), else it stays varying (and is reported). */
+static void settle_uniform(checker *k, slc_node *rhs)
+{
+    if (rhs && rhs->kind == N_ASSIGN) {   /* check_target's rhs: the assignment itself */
+        settle_uniform(k, rhs->b);
+        rhs->varying = rhs->b->varying || rhs->a->varying;
+        return;
+    }
+    if (rhs && rhs->varying && soften(k, rhs, 0))
+        soften(k, rhs, 1);
+}
+
 /* Marks an assignment target: read-only checks and uniform/varying. */
 static void check_target(checker *k, slc_node *lhs, slc_node *rhs)
 {
@@ -501,6 +556,7 @@ static void check_target(checker *k, slc_node *lhs, slc_node *rhs)
     }
     v->assigned = 1;
     if (!v->varying) {
+        settle_uniform(k, rhs);
         if (rhs && rhs->varying && rhs->type != TY_ERROR)
             errorf(k, pos, "cannot assign a varying value to uniform variable '%s'", v->name);
         /* A uniform changed in a varying loop (or illuminance) is the same for
@@ -824,7 +880,7 @@ static void resolve_call(checker *k, slc_node *e, int expected)
     const slvm_proto *p = &bt->rows[best].proto;
     e->builtin = best;
     e->type = (int)p->ret;
-    e->varying = (bt->rows[best].flags & (SLVM_BIF_VARYING | SLVM_BIF_DERIV | SLVM_BIF_LIGHTS)) != 0;
+    e->varying = (bt->rows[best].flags & (SLVM_BIF_VARYING | SLVM_BIF_DERIV | SLVM_BIF_LIGHTS | SLVM_BIF_CONTEXT)) != 0;
     for (int i = 0; i < na; i++) {
         if (i < p->nargs) {
             settle_triple(args[i], (int)p->args[i].type);
@@ -1332,6 +1388,8 @@ static void check_init(checker *k, slc_var *v)
             errorf(k, v->init_pos, "cannot assign '%s' to '%s'", var_tyname(k, e->type, e->arrlen), tyname(v->type));
         else
             settle_triple(e, v->type);
+        if (cv && !v->varying)
+            settle_uniform(k, e);
         if (cv && !v->varying && e->varying)
             errorf(k, v->pos, "cannot assign a varying value to uniform variable '%s'", v->name);
     } else if (v->init_list) {
@@ -1351,6 +1409,8 @@ static void check_init(checker *k, slc_var *v)
                 errorf(k, e->pos, "cannot assign '%s' to '%s'", tyname(e->type), tyname(v->type));
             else
                 settle_triple(e, v->type);
+            if (!v->varying)
+                settle_uniform(k, e);
             if (!v->varying && e->varying)
                 errorf(k, v->pos, "cannot assign a varying value to uniform variable '%s'", v->name);
         }

@@ -496,7 +496,8 @@ static uint32_t gen_builtin(gen *g, slc_node *e, uint32_t hint)
     const slvm_proto *p = &row->proto;
     uint32_t args[260];
     outarg outs[16];
-    int nout = 0, n = 0, v = (row->flags & (SLVM_BIF_VARYING | SLVM_BIF_DERIV | SLVM_BIF_LIGHTS)) != 0;
+    int nout = 0, n = 0, v = (row->flags & (SLVM_BIF_VARYING | SLVM_BIF_DERIV | SLVM_BIF_LIGHTS)) != 0 ||
+                             ((row->flags & SLVM_BIF_CONTEXT) && !e->forced_uniform);
     int i = 0;
     for (slc_node *a = e->list; a && n < 250; a = a->next, i++) {
         if (i < p->nargs && p->args[i].is_output) {

@@ -188,6 +188,8 @@ static int call_base(const ud *u, const slc_node *e)
         unsigned f = u->bt->rows[e->builtin].flags;
         if (f & (SLVM_BIF_VARYING | SLVM_BIF_DERIV | SLVM_BIF_LIGHTS))
             return 1;
+        if (f & SLVM_BIF_CONTEXT)
+            return !e->forced_uniform;
         if (is_texture_name(e->str) && (e->nlist == 1 || (e->nlist > 1 && e->list->next->type == TY_STRING)))
             return 1;
         return 0;

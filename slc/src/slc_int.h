@@ -136,6 +136,7 @@ struct slc_node {
     int type;            /* result TY_* */
     int arrlen;          /* -1 unless the value is a whole array */
     int varying;         /* 1 when the value may differ between points */
+    int forced_uniform;  /* N_CALL of a CONTEXT builtin (random) stored into a uniform */
     int isconst;         /* folded constant: cval valid */
     float cval[16];
     slc_var *var;        /* N_VAR / N_INDEX base / N_ASSIGN target */

@@ -67,6 +67,6 @@ bench_programs += [
 # host whose trace() has known integrals.
 if is_variable('libslc_dep')
   test('test_builtins_host', executable('test_builtins_host', 'test_builtins_host.c',
-      dependencies: [libslc_dep, libslvm_dep, test_common_dep, m_dep]),
+      dependencies: [libslc_dep, libslvm_dep, test_common_dep, m_dep, thread_dep]),
     suite: 'libslvm', timeout: 60)
 endif

@@ -5,6 +5,7 @@
 #include "testutil.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -36,8 +37,7 @@ static int trace_cb(void *user, int n, const unsigned char *mask, const float *P
     return 0;
 }
 
-/* Compiles src, runs it with N = normal (per point: nz = +1, or tilted), Ci read back. */
-static void run_src(const char *src, int with_trace, int tilt)
+static slvm_shader *compile_src(const char *src)
 {
     slc_options opt;
     memset(&opt, 0, sizeof opt);
@@ -52,6 +52,40 @@ static void run_src(const char *src, int with_trace, int tilt)
     if (!sh)
         fail_msg("load: %s", err);
     slc_result_destroy(r);
+    return sh;
+}
+
+/* Runs sh over a grid whose P is offset by `grid` (a different grid per
+   value), Ci into ci (3 NPTS floats).  No cmocka calls: threads use it. */
+static int run_grid(const slvm_shader *sh, float grid, float *ci)
+{
+    float p[3 * NPTS], n[3 * NPTS];
+    slvm_instance *inst = slvm_instance_create(sh);
+    slvm_host host;
+    memset(&host, 0, sizeof host);
+    for (int k = 0; k < NPTS; k++)
+        for (int c = 0; c < 3; c++) {
+            p[c * NPTS + k] = (float)(k + c) + grid;
+            n[c * NPTS + k] = c == 2 ? 1.0f : 0.0f;
+            ci[c * NPTS + k] = -1;
+        }
+    slvm_exec *ex = inst ? slvm_exec_create(inst, &host, NU, NV) : NULL;
+    int rc = -1;
+    if (ex) {
+        slvm_exec_bind(ex, SLVM_G_N, n, 1);
+        slvm_exec_bind(ex, SLVM_G_P, p, 1);
+        slvm_exec_bind(ex, SLVM_G_CI, ci, 1);
+        rc = slvm_exec_run(ex, NULL);
+        slvm_exec_destroy(ex);
+    }
+    slvm_instance_destroy(inst);
+    return rc;
+}
+
+/* Compiles src, runs it with N = normal (per point: nz = +1, or tilted), Ci read back. */
+static void run_src(const char *src, int with_trace, int tilt)
+{
+    slvm_shader *sh = compile_src(src);
     slvm_instance *inst = slvm_instance_create(sh);
     slvm_host host;
     memset(&host, 0, sizeof host);
@@ -151,6 +185,68 @@ static void test_pointclouds(void **state)
     }
 }
 
+/* random(): [0, 1), a new number per point, per call and per loop iteration,
+   one number per grid when stored uniform; and the same numbers for the same
+   grid whatever else ran before or beside it (threads, other grids). */
+static const char *random_src =
+    "surface t() { uniform float i; float r0 = 0, r1 = 0;\n"
+    "  for (i = 0; i < 2; i += 1) { float x = random(); if (i == 0) r0 = x; else r1 = x; }\n"
+    "  uniform float g = random();\n"
+    "  Ci = color(r0, r1, g); }";
+
+static void test_random_values(void **state)
+{
+    (void)state;
+    slvm_shader *sh = compile_src(random_src);
+    float ci[3 * NPTS];
+    assert_int_equal(run_grid(sh, 0, ci), 0);
+    for (int k = 0; k < NPTS; k++) {
+        for (int c = 0; c < 3; c++)
+            assert_true(ci[c * NPTS + k] >= 0 && ci[c * NPTS + k] < 1);
+        assert_true(ci[k] != ci[NPTS + k]);                      /* per iteration */
+        assert_float_equal(ci[2 * NPTS + k], ci[2 * NPTS], 0);   /* uniform: one per grid */
+        for (int j = 0; j < k; j++)
+            assert_true(ci[k] != ci[j]);                         /* per point */
+    }
+    slvm_shader_destroy(sh);
+}
+
+typedef struct { const slvm_shader *sh; float grid; float ci[3 * NPTS]; int rc; } rnd_job;
+
+static void *rnd_thread(void *arg)
+{
+    rnd_job *j = arg;
+    for (int rep = 0; rep < 20 && j->rc == 0; rep++)   /* other grids between: no effect */
+        j->rc = run_grid(j->sh, j->grid + 100 + (float)rep, j->ci);
+    if (j->rc == 0)
+        j->rc = run_grid(j->sh, j->grid, j->ci);
+    return NULL;
+}
+
+static void test_random_deterministic(void **state)
+{
+    (void)state;
+    slvm_shader *sh = compile_src(random_src);
+    float ref[2][3 * NPTS];
+    assert_int_equal(run_grid(sh, 0, ref[0]), 0);
+    assert_int_equal(run_grid(sh, 1, ref[1]), 0);
+    assert_true(memcmp(ref[0], ref[1], sizeof ref[0]) != 0);   /* another grid: other numbers */
+    rnd_job jobs[4];
+    pthread_t th[4];
+    for (int t = 0; t < 4; t++) {
+        jobs[t].sh = sh;
+        jobs[t].grid = (float)(t % 2);
+        jobs[t].rc = 0;
+        assert_int_equal(pthread_create(&th[t], NULL, rnd_thread, &jobs[t]), 0);
+    }
+    for (int t = 0; t < 4; t++) {
+        pthread_join(th[t], NULL);
+        assert_int_equal(jobs[t].rc, 0);
+        assert_memory_equal(jobs[t].ci, ref[t % 2], sizeof ref[0]);
+    }
+    slvm_shader_destroy(sh);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -159,6 +255,8 @@ int main(void)
         cmocka_unit_test(test_indirectdiffuse_tilted),
         cmocka_unit_test(test_no_trace_and_occlusion),
         cmocka_unit_test(test_pointclouds),
+        cmocka_unit_test(test_random_values),
+        cmocka_unit_test(test_random_deterministic),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

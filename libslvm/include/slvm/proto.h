@@ -94,6 +94,8 @@ int slvm_proto_equal(const slvm_proto *a, const slvm_proto *b);
 #define SLVM_BIF_LIGHTS        0x04u /* uses the light list (ambient diffuse specular phong) */
 #define SLVM_BIF_HOST          0x08u /* asks the host (texture, trace, attribute...) */
 #define SLVM_BIF_STRING_RESULT 0x10u /* result is a string (allocated in the exec arena) */
+#define SLVM_BIF_CONTEXT       0x20u /* varying, unless the caller stores it uniform (random():
+                                        one value per grid in `uniform float r = random()`) */
 
 #ifdef __cplusplus
 }
