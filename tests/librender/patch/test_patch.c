@@ -553,6 +553,67 @@ static void test_teapot(void **state)
   fake_end();
 }
 
+static unsigned rstate = 7;
+static int rint_(int n)
+{
+  rstate = rstate * 1103515245u + 12345u;
+  return (int)((rstate >> 8) % (unsigned)n);
+}
+
+/* Random PatchMesh and NuPatch calls (any basis, wrap, order, repeated knots, weights of
+   both signs): each gives pieces or a message, every piece evaluates finite inside its bound
+   (or has no bound when a weight is not positive). */
+static void test_random(void **state)
+{
+  (void)state;
+  static const char *basis[] = {"bezier", "b-spline", "catmull-rom", "hermite", "power"};
+  static const int steps[] = {3, 1, 1, 2, 4};
+  int built = 0;
+  for (int round = 0; round < 80; round++) {
+    char rib[16384];
+    int n = 0, nu = 1 + rint_(9), nv = 1 + rint_(9), bi = rint_(5);
+    if (round % 2 == 0) {
+      n += snprintf(rib + n, sizeof rib - n, "Basis \"%s\" %d \"%s\" %d\nPatchMesh \"%s\" %d "
+                    "\"%s\" %d \"%s\" \"P\" [", basis[bi], steps[bi], basis[bi], steps[bi],
+                    rint_(2) ? "bicubic" : "bilinear", nu, rint_(2) ? "periodic" : "nonperiodic",
+                    nv, rint_(2) ? "periodic" : "nonperiodic");
+      for (int i = 0; i < nu * nv * 3; i++)
+        n += snprintf(rib + n, sizeof rib - n, "%d ", rint_(7) - 3);
+    } else {
+      int uo = 1 + rint_(5), vo = 1 + rint_(5);
+      n += snprintf(rib + n, sizeof rib - n, "NuPatch %d %d [", nu, uo);
+      for (int i = 0, k = 0; i < nu + uo; i++)
+        n += snprintf(rib + n, sizeof rib - n, "%d ", k += rint_(3) == 0);
+      n += snprintf(rib + n, sizeof rib - n, "] 0 %d %d %d [", rint_(6), nv, vo);
+      for (int i = 0, k = 0; i < nv + vo; i++)
+        n += snprintf(rib + n, sizeof rib - n, "%d ", k += rint_(2));
+      n += snprintf(rib + n, sizeof rib - n, "] %d 9 \"Pw\" [", rint_(3) - 1);
+      for (int i = 0; i < nu * nv * 4; i++)
+        n += snprintf(rib + n, sizeof rib - n, "%g ",
+                      i % 4 == 3 ? (rint_(8) ? 0.5 + rint_(3) : -1.0) : rint_(7) - 3.0);
+    }
+    snprintf(rib + n, sizeof rib - n, "]\n");
+    fake_begin();
+    fake_rib(rib);
+    if (!(fake.npieces > 0 || fake.nmsg + fake.nri > 0))
+      fail_msg("nothing and no message for %s", rib);
+    built += fake.npieces > 0;
+    for (int i = 0; i < fake.npieces; i++) {
+      const render_patch *p = &fake.pieces[i];
+      float u = 0.5f * (p->u0 + p->u1), v = 0.5f * (p->v0 + p->v1), P[3], b[6];
+      p->cls->eval(p, 0, 1, &u, &v, P);
+      if (p->cls->bound) {
+        p->cls->bound(p, p->u0, p->u1, p->v0, p->v1, b);
+        for (int k = 0; k < 3; k++)
+          assert_true(isfinite(P[k]) && P[k] >= b[2 * k] && P[k] <= b[2 * k + 1]);
+      }
+    }
+    fake_end();
+  }
+  print_message("random patches: %d of 80 with pieces\n", built);
+  assert_true(built >= 15);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -568,6 +629,7 @@ int main(void)
     cmocka_unit_test(test_bad_input),
     cmocka_unit_test(test_motion),
     cmocka_unit_test(test_teapot),
+    cmocka_unit_test(test_random),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
