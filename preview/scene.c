@@ -373,14 +373,63 @@ typedef struct scene_rd {
     int nlights;
 } scene_rd;
 
-static void tokens_of(const ri_call *c, RtToken *tok, RtPointer *val, int max, int *n)
+/* The parsed values as a V call takes them.  The parser keeps what RIB
+   wrote: [32] comes as an integer; every parameter of the requests the scene
+   forwards is a float unless the token declares an integer inline (Option's
+   standard integer ones excepted: libri declares those). */
+typedef struct sc_params {
+    int n;
+    RtToken tok[64];
+    RtPointer val[64];
+    RtFloat *conv[64]; /* converted copies, freed after the call */
+} sc_params;
+
+static int declares_int(const char *token)
 {
-    *n = 0;
-    for (int i = 0; i < c->nparams && *n < max; i++) {
-        tok[*n] = (RtToken)c->params[i].token;
-        val[*n] = (RtPointer)c->params[i].value;
-        (*n)++;
+    return strstr(token, "int ") || strstr(token, "integer ");
+}
+
+static void sc_params_of(const ri_call *c, sc_params *p)
+{
+    p->n = 0;
+    for (int i = 0; i < c->nparams && p->n < 64; i++) {
+        const ri_param *q = &c->params[i];
+        int k = p->n++;
+        p->tok[k] = (RtToken)q->token;
+        p->val[k] = (RtPointer)q->value;
+        p->conv[k] = NULL;
+        if (q->decl.type != GOBO_TYPE_INTEGER || c->req == GOBO_REQ_Option ||
+            declares_int(q->token) || q->nvalues < 1)
+            continue;
+        RtFloat *f = malloc(sizeof *f * (size_t)q->nvalues);
+        if (!f)
+            continue;
+        for (int j = 0; j < q->nvalues; j++)
+            f[j] = (RtFloat)((const RtInt *)q->value)[j];
+        p->conv[k] = f;
+        p->val[k] = f;
     }
+}
+
+static void sc_params_free(sc_params *p)
+{
+    for (int i = 0; i < p->n; i++)
+        free(p->conv[i]);
+}
+
+/* A number parameter of a parsed call as a float (the fov), or dflt. */
+static float sc_float(const ri_call *c, const char *name, float dflt)
+{
+    for (int i = 0; i < c->nparams; i++) {
+        const ri_param *q = &c->params[i];
+        if (strcmp(q->name, name) != 0 || q->nvalues < 1)
+            continue;
+        if (q->decl.type == GOBO_TYPE_FLOAT)
+            return *(const RtFloat *)q->value;
+        if (q->decl.type == GOBO_TYPE_INTEGER)
+            return (float)*(const RtInt *)q->value;
+    }
+    return dflt;
 }
 
 /* The light a RIB handle names (a number or a string). */
@@ -402,19 +451,17 @@ static void sc_call(void *self, const ri_call *c)
     scene_rd *s = self;
     if (s->done)
         return;
-    RtToken tok[64];
-    RtPointer val[64];
-    int n;
+    sc_params p;
     const ri_arg *a = c->args;
-    tokens_of(c, tok, val, 64, &n);
+    sc_params_of(c, &p);
+    int n = p.n;
+    RtToken *tok = p.tok;
+    RtPointer *val = p.val;
     switch (c->req) {
     case GOBO_REQ_Projection:
         RiProjectionV(a[0].s, n, tok, val);
         s->proj->perspective = a[0].s && strcmp(a[0].s, "perspective") == 0;
-        for (int i = 0; i < c->nparams; i++)
-            if (strcmp(c->params[i].name, "fov") == 0 && c->params[i].nvalues == 1 &&
-                c->params[i].decl.type == GOBO_TYPE_FLOAT)
-                s->proj->fov = *(const RtFloat *)c->params[i].value;
+        s->proj->fov = sc_float(c, "fov", 90);
         break;
     case GOBO_REQ_ScreenWindow:
         RiScreenWindow(a[0].f, a[1].f, a[2].f, a[3].f);
@@ -482,6 +529,7 @@ static void sc_call(void *self, const ri_call *c)
     default:
         break; /* the scene's geometry, shaders, displays: not the preview's */
     }
+    sc_params_free(&p);
 }
 
 static int issue_scene(const pv_frame *f, int to_file, pv_proj *proj, char *err, size_t errlen)

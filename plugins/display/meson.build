@@ -32,3 +32,12 @@ if oiio_dep.found()
     dependencies: [oiio_dep],
     install: true, install_dir: display_plugin_dir)}
 endif
+# "framebuffer": the image in a window as the buckets finish (GLFW + OpenGL), when the
+# preview's libraries are there; without a display it says so and the render goes on.
+if glfw_dep.found() and gl_dep.found()
+  display_plugins += {'framebuffer': shared_module('d_framebuffer', 'd_framebuffer.c',
+    name_prefix: '',
+    include_directories: [render_inc],
+    dependencies: [glfw_dep, gl_dep, thread_dep],
+    install: true, install_dir: display_plugin_dir)}
+endif

@@ -5,8 +5,13 @@
   check.py nodisplay SLPREVIEW         no DISPLAY: a clear message, non-zero exit, no hang
   check.py window  SLPREVIEW OUTDIR    Xvfb smoke test: open, screenshot, change Kd, screenshot
   check.py reload  SLPREVIEW OUTDIR    Xvfb: hot reload of a broken, then a fixed save
-  check.py rendrib SLPREVIEW RENDRIB OUTDIR OBJECT [-p ...]
+  check.py rendrib SLPREVIEW RENDRIB OUTDIR OBJECT [-p ... | --scene F ...]
                                        the GL hider's image matches rendrib's of the same scene
+  check.py scene   SLPREVIEW OUTDIR SCENE.rib
+                                       --scene: the scene's camera and lights, not the rig's
+  check.py framebuffer RENDRIB PLUGINDIR OUTDIR FB.rib
+                                       the framebuffer display: a message and the file without
+                                       a display; under Xvfb the window shows the file's image
 Images are read as binary PPM (slpreview writes .ppm without OpenImageIO too),
 so nothing beyond the standard library is needed.
 """
@@ -137,9 +142,12 @@ def rendrib(exe, rendrib_exe, outdir, obj, extra):
     if not oiiotool or not idiff:
         print("SKIP: oiiotool / idiff not installed (openimageio-tools)")
         return 77
-    rib = os.path.join(outdir, f"scene_{obj}.rib")
-    rend = os.path.join(outdir, f"rendrib_{obj}.tif")
-    pv = os.path.join(outdir, f"gl_{obj}.png")
+    # one set of files per test (they run in parallel): named by object and options
+    import hashlib
+    tag = obj + ("_" + hashlib.md5(" ".join(extra).encode()).hexdigest()[:8] if extra else "")
+    rib = os.path.join(outdir, f"scene_{tag}.rib")
+    rend = os.path.join(outdir, f"rendrib_{tag}.tif")
+    pv = os.path.join(outdir, f"gl_{tag}.png")
     common = ["--object", obj, "--size", "256", "256"] + extra
     steps = [
         [exe, "--emit-rib", rib, "-o", rend] + common,
@@ -164,6 +172,85 @@ def rendrib(exe, rendrib_exe, outdir, obj, extra):
     mean = [l for l in out.splitlines() if "Mean error" in l]
     if rc not in (0, 1) or not mean or float(mean[0].split("=")[1]) > 0.004:
         return fail("the GL hider's image differs from rendrib's beyond the tolerance")
+    return 0
+
+
+def scene(exe, outdir, rib):
+    """--scene: the point light on the left lights the left of the sphere; the
+    scene's camera is not the orbit camera (the image differs from the rig's)."""
+    a, b = os.path.join(outdir, "scene_a.ppm"), os.path.join(outdir, "scene_rig.ppm")
+    base = [exe, "--offscreen", "--size", "160", "120", "--background", "0", "0", "0"]
+    for path, extra in ((a, ["--scene", rib]), (b, [])):
+        rc, out, err = run(base + ["-o", path] + extra)
+        if rc != 0:
+            return fail(f"slpreview exited {rc}: {err}")
+    ia, ib = read_ppm(a), read_ppm(b)
+    left, right = mean_box(ia, 40, 40, 70, 80), mean_box(ia, 90, 40, 120, 80)
+    print(f"scene: left {left:.4f} right {right:.4f}")
+    if not left > 2 * right:
+        return fail("the scene's point light on the left must light the left side")
+    r, g, bl = (sum(ia[2][k::3]) for k in range(3))
+    print(f"scene colour sums r {r} g {g} b {bl}")
+    if not r > 1.2 * bl:
+        return fail("the scene's warm light (1 0.8 0.6) must warm the image")
+    if ia[2] == ib[2]:
+        return fail("--scene must change the camera and lights")
+    rc, out, err = run(base + ["-o", a, "--scene", os.path.join(outdir, "missing.rib")])
+    if rc == 0 or "missing.rib" not in err:
+        return fail(f"a missing scene must fail naming the file (rc {rc}, {err!r})")
+    return 0
+
+
+def framebuffer(rendrib_exe, plugdir, outdir, rib):
+    rendrib_exe, rib = os.path.abspath(rendrib_exe), os.path.abspath(rib)  # run in outdir
+    env = dict(os.environ)
+    env["GOBO_DISPLAY_PATH"] = plugdir
+    env.pop("DISPLAY", None)
+    env.pop("WAYLAND_DISPLAY", None)
+    tif = os.path.join(outdir, "fb.tif")
+    if os.path.exists(tif):
+        os.remove(tif)
+    try:
+        rc, out, err = run([rendrib_exe, rib], env=env, cwd=outdir)
+    except subprocess.TimeoutExpired:
+        return fail("rendrib hung on the framebuffer display without a display")
+    print(f"no display: rc {rc}: {err.strip()}")
+    if rc != 0 or "framebuffer" not in err or "no display" not in err:
+        return fail("without a display: a message naming the framebuffer, and the render goes on")
+    if not os.path.exists(tif):
+        return fail("without a display the file display must still be written")
+    xvfb, oiiotool = shutil.which("xvfb-run"), shutil.which("oiiotool")
+    if not xvfb or not oiiotool:
+        print("SKIP: xvfb-run / oiiotool not installed: the window part is not checked")
+        return 77
+    os.remove(tif)
+    shot = os.path.join(outdir, "fb_shot.ppm")
+    env["GOBO_FRAMEBUFFER_SHOT"] = shot
+    env["GOBO_FRAMEBUFFER_HOLD"] = "0"
+    env["GOBO_FRAMEBUFFER_VERBOSE"] = "1"
+    try:
+        rc, out, err = run([xvfb, "-a", "-s", "-screen 0 640x480x24", rendrib_exe, rib],
+                           env=env, cwd=outdir)
+    except subprocess.TimeoutExpired:
+        return fail("rendrib hung on the framebuffer display under Xvfb")
+    print(f"xvfb: rc {rc}: {err.strip()}")
+    if rc != 0 or not os.path.exists(shot) or not os.path.exists(tif):
+        return fail("under Xvfb: the render, the window's shot and the file")
+    # 256x192 in 16x16 buckets: 16 x 12 of them, each shown as it came
+    if "framebuffer: 192 buckets" not in err:
+        return fail("every bucket must reach the window")
+    ref = os.path.join(outdir, "fb_file.ppm")
+    rc, o2, e2 = run([oiiotool, tif, "--ch", "R,G,B", "-d", "uint8", "-o", ref])
+    if rc != 0:
+        return fail(f"oiiotool: {e2}")
+    ws, fs = read_ppm(shot), read_ppm(ref)
+    if ws[:2] != fs[:2]:
+        return fail(f"the window is {ws[0]}x{ws[1]}, the image {fs[0]}x{fs[1]}")
+    # the same quantized pixels; each display dithers on its own: 1 level apart at most
+    diffs = [abs(x - y) for x, y in zip(ws[2], fs[2])]
+    print(f"window vs file: max {max(diffs)} mean {sum(diffs) / len(diffs):.3f} levels")
+    if max(diffs) > 2 or sum(diffs) / len(diffs) > 0.6:
+        return fail("the window must show the file's image")
     return 0
 
 
@@ -245,6 +332,10 @@ def main():
         return window(sys.argv[2], sys.argv[3])
     if what == "reload":
         return reload(sys.argv[2], sys.argv[3])
+    if what == "scene":
+        return scene(sys.argv[2], sys.argv[3], sys.argv[4])
+    if what == "framebuffer":
+        return framebuffer(sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5])
     if what == "rendrib":
         return rendrib(sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5], sys.argv[6:])
     print("unknown check", what)

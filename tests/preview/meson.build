@@ -109,8 +109,27 @@ if is_variable('slpreview_exe') and pv_vm and is_variable('rendrib')
       args: [check_py, 'rendrib', slpreview_exe, rendrib, meson.current_build_dir(), o],
       depends: pv_shaders, suite: 'preview', timeout: 120, env: pv_env)
   endforeach
+  # --scene: the scene's camera and lights, the same on both sides
+  test('preview-vs-rendrib-scene', python3,
+    args: [check_py, 'rendrib', slpreview_exe, rendrib, meson.current_build_dir(), 'sphere',
+           '--scene', files('scene.rib')],
+    depends: pv_shaders, suite: 'preview', timeout: 120, env: pv_env)
   test('preview-vs-rendrib-params', python3,
     args: [check_py, 'rendrib', slpreview_exe, rendrib, meson.current_build_dir(), 'sphere',
            '-p', 'Ks=0.9', '-p', 'roughness=0.05', '-p', 'specularcolor=1 0.4 0.2'],
     depends: pv_shaders, suite: 'preview', timeout: 120, env: pv_env)
+endif
+
+# --scene's camera and lights; the framebuffer display in rendrib.
+if is_variable('slpreview_exe')
+  test('preview-scene', python3,
+    args: [check_py, 'scene', slpreview_exe, meson.current_build_dir(), files('scene.rib')],
+    depends: pv_shaders, suite: 'preview', timeout: 60, env: pv_env)
+endif
+if is_variable('rendrib') and is_variable('display_plugins') and display_plugins.has_key('framebuffer')
+  test('preview-framebuffer', python3,
+    args: [check_py, 'framebuffer', rendrib, meson.project_build_root() / 'plugins' / 'display',
+           meson.current_build_dir(), files('fb.rib')],
+    depends: pv_shaders + [display_plugins['framebuffer']], suite: 'preview', timeout: 120,
+    is_parallel: false, env: pv_win_env)
 endif
