@@ -9,6 +9,7 @@
 #include "zfile.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -527,6 +528,52 @@ static void test_shadow_drivers(void **state)
   render_textures_destroy(t);
 }
 
+/* Lookups from several threads at once on names none has used yet (the first use of each
+   races for the table): every thread sees the same answers as one thread alone. */
+typedef struct thread_job {
+  render_textures *t;
+  float tex, shadow, missing;
+} thread_job;
+
+static void *lookups(void *arg)
+{
+  thread_job *j = arg;
+  slvm_texopts o = defaults();
+  for (int k = 0; k < 200; k++) {
+    j->tex = tex1(j->t, checker_tex, 4.5f / CK, 4.5f / CK, 0.1f / CK, &o);
+    j->shadow = shadow1(j->t, shadow_map_path, -0.5f, 0.2f, 2, &o);
+    o.fill = 0.5f;
+    j->missing = tex1(j->t, "nosuch-threaded.tex", 0.5f, 0.5f, 0.1f, &o);
+    o.fill = 0;
+  }
+  return NULL;
+}
+
+static void test_threads(void **state)
+{
+  (void)state;
+  render_textures *t = make_textures();
+  make_checker(t, "periodic", "periodic");
+  make_half_shadow(t);
+  render_textures_destroy(t);
+  t = make_textures(); /* a fresh table: the maps are made, no name used yet */
+  enum { NT = 4 };
+  pthread_t th[NT];
+  thread_job job[NT];
+  for (int i = 0; i < NT; i++) {
+    job[i] = (thread_job){t, -1, -1, -1};
+    assert_int_equal(pthread_create(&th[i], NULL, lookups, &job[i]), 0);
+  }
+  for (int i = 0; i < NT; i++) {
+    pthread_join(th[i], NULL);
+    assert_float_equal(job[i].tex, 1, 0.02);
+    assert_float_equal(job[i].shadow, 1, 0);
+    assert_float_equal(job[i].missing, 0.5, 0);
+  }
+  assert_int_equal(nerrors, 1); /* the missing name, once */
+  render_textures_destroy(t);
+}
+
 /* ---- bad input ---------------------------------------------------------------------- */
 
 static void test_missing(void **state)
@@ -625,6 +672,7 @@ int main(void)
       cmocka_unit_test(test_cube_orientation),
       cmocka_unit_test(test_shadow_occluder),
       cmocka_unit_test(test_shadow_drivers),
+      cmocka_unit_test(test_threads),
       cmocka_unit_test(test_missing),
       cmocka_unit_test(test_corrupt),
   };
