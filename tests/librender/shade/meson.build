@@ -2,7 +2,7 @@
 # librender-shade, also in librender), with small test shaders compiled here.
 if is_variable('slc_exe') and is_variable('libslvm_dep') and is_variable('libri_dep') and is_variable('std_shader_slo')
   shade_test_slo = []
-  foreach s : ['t_spaces', 't_query', 't_msglight', 't_msgsurf', 't_disp', 't_pv', 't_fail']
+  foreach s : ['t_spaces', 't_query', 't_msglight', 't_msgsurf', 't_disp', 't_pv', 't_fail', 't_painted']
     shade_test_slo += custom_target('shade-test-' + s,
       input: s + '.sl',
       output: s + '.slo',
@@ -17,4 +17,26 @@ if is_variable('slc_exe') and is_variable('libslvm_dep') and is_variable('libri_
       c_args: ['-DSHADE_TEST_DIR="' + meson.current_build_dir() + '"'],
       dependencies: [librender_dep, libri_dep, libslvm_dep, test_common_dep, thread_dep, m_dep]),
     depends: shade_test_slo, suite: ['librender', 'librender-shade'], timeout: 60)
+
+  # The standard shaders on shader balls through the material API alone (no dicing or
+  # hider: the pipeline's changes cannot move it), with textures made here by oiiotool.
+  if oiio_dep.found() and oiiotool.found() and idiff.found()
+    shade_tex = [
+      custom_target('shade-checker', output: 'checker.tif',
+        command: [oiiotool, '--pattern', 'checker:width=16:height=16:color1=1,1,1:color2=0.25,0.25,0.25',
+                  '128x128', '3', '-d', 'uint8', '-o', '@OUTPUT@']),
+      custom_target('shade-env', output: 'env.tif',
+        command: [oiiotool, '--pattern', 'fill:top=0.9,0.95,1:bottom=0.3,0.2,0.1', '256x128', '3',
+                  '-d', 'uint8', '-o', '@OUTPUT@']),
+    ]
+    shade_balls = executable('shade_balls', 'shade_balls.c',
+      include_directories: render_test_inc,
+      c_args: ['-DSHADE_TEST_DIR="' + meson.current_build_dir() + '"'],
+      dependencies: [librender_dep, libri_dep, libslvm_dep, m_dep])
+    test('librender-shade-balls', python3,
+      args: [golden_py, 'image', files('images/shade-balls.png'),
+        meson.current_build_dir() / 'shade-balls.ppm', '--fail', '0.004', '--failpercent', '0.2',
+        '--', shade_balls, meson.current_build_dir() / 'shade-balls.ppm', meson.current_build_dir()],
+      depends: shade_test_slo + shade_tex, suite: ['librender', 'librender-shade'], timeout: 60)
+  endif
 endif
