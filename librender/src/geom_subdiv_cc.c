@@ -3,7 +3,8 @@
  * The idea: the limit surface over a quad face whose four corners are smooth interior
  * vertices of valence 4 (no crease or corner on the edges at its corners, eight quad
  * neighbours) is exactly the bicubic uniform B-spline patch of its 4 x 4 neighbourhood.
- * Such faces become one piece each.  The others (near extraordinary vertices, n-gons,
+ * Such faces become one piece each, and so do faces at a regular boundary or an
+ * interpolated corner (regular_grid mirrors the missing row).  The others (near extraordinary vertices, n-gons,
  * creases, corners, boundaries) are refined with the Catmull-Clark rules (DeRose, Kass,
  * Truong 1998: semi-sharp creases lose 1 of sharpness per level, the vertex rule blended
  * where it changes) and their children tested again.  Only the faces still irregular and
@@ -35,7 +36,7 @@
 
 #define SHARP_INF 1e30f /* boundary and non-manifold edges, interpolated corners */
 #define MAX_DEPTH 6       /* levels of refinement of the irregular faces */
-#define MAX_WORK 400000   /* faces of one level above which refinement stops early */
+#define MAX_WORK 1000000  /* faces of a next level above which refinement stops early */
 
 typedef struct sd_root {
   int face;        /* uniform item */
@@ -618,7 +619,35 @@ typedef struct sd_emit {
   const sd_root *roots;
   double bspline[16];
   int dropped;
+  const render_camera *cam; /* NULL: no view, every irregular face goes MAX_DEPTH deep */
+  double obj_to_raster[4][4];
 } sd_emit;
+
+#define SMALL_PX 2.0 /* an irregular face this wide on screen is not refined further */
+
+/* 1 when the corners of face f (P of key 0) project within SMALL_PX of each other: its
+   bilinear limit face then differs from the surface by far less than a pixel. */
+static int face_small(const sd_emit *em, const sd_mesh *m, int f)
+{
+  if (!em->cam)
+    return 0;
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  for (int k = m->fstart[f]; k < m->fstart[f + 1]; k++) {
+    const float *p = m->vd + (size_t)m->fv[k] * m->dim;
+    double r[4];
+    for (int j = 0; j < 4; j++)
+      r[j] = p[0] * em->obj_to_raster[0][j] + p[1] * em->obj_to_raster[1][j] +
+             p[2] * em->obj_to_raster[2][j] + em->obj_to_raster[3][j];
+    if (!(r[3] > 1e-6)) /* at or behind the eye: its size says nothing */
+      return 0;
+    for (int j = 0; j < 2; j++) {
+      double x = r[j] / r[3];
+      if (x < lo[j]) lo[j] = x;
+      if (x > hi[j]) hi[j] = x;
+    }
+  }
+  return hi[0] - lo[0] < SMALL_PX && hi[1] - lo[1] < SMALL_PX;
+}
 
 /* Submits one Bezier patch of degree deg (3: a B-spline grid, 1: bilinear corners) over
    rect of root square `root`. */
@@ -706,7 +735,7 @@ static int emit_bilinear(sd_emit *em, const sd_mesh *m)
   return err;
 }
 
-/* Emits the live faces of m that are regular (and, when last, every live face as bilinear
+/* Emits the live faces of m that are regular (and, when last or small on screen, the others as bilinear
    through its corners' limit points).  0, or -1. */
 static int sd_emit_level(sd_emit *em, sd_mesh *m, int level, int last)
 {
@@ -732,7 +761,7 @@ static int sd_emit_level(sd_emit *em, sd_mesh *m, int level, int last)
       } else
         err = emit(em, m, f, 3, m->vd, grid);
       m->flive[f] = 0;
-    } else if (last && face_n(m, f) == 4) {
+    } else if ((last || (level > 0 && face_small(em, m, f))) && face_n(m, f) == 4) {
       int k0 = first_corner(m, f), base = m->fstart[f];
       static const int order[4] = {0, 1, 3, 2}; /* (0,0) (1,0) (0,1) (1,1) */
       for (int i = 0; i < 4; i++)
@@ -993,7 +1022,15 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
   if (nlive0 == 0 && nboundary > 0)
     render_build_msg(b, RENDER_WARNING, "every face touches the boundary: nothing is rendered "
                      "without \"interpolateboundary\"");
-  sd_emit em = {b, g, set, roots, {0}, 0};
+  sd_emit em = {b, g, set, roots, {0}, 0, render_build_camera(b), {{0}}};
+  if (em.cam)
+    for (int i = 0; i < 4; i++)
+      for (int j = 0; j < 4; j++) {
+        double acc = 0;
+        for (int k = 0; k < 4; k++)
+          acc += g->obj_to_cam[0][i][k] * em.cam->cam_to_raster[k][j];
+        em.obj_to_raster[i][j] = acc;
+      }
   static const float bspline[16] = {-1 / 6.f, 3 / 6.f, -3 / 6.f, 1 / 6.f, 3 / 6.f, -6 / 6.f,
                                     3 / 6.f, 0, -3 / 6.f, 0, 3 / 6.f, 0, 1 / 6.f, 4 / 6.f,
                                     1 / 6.f, 0};
@@ -1015,11 +1052,18 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
       err = -1;
       break;
     }
-    mesh_free(&cur);
     if (nlive == 0) {
       mesh_free(&kept);
       break;
     }
+    if (level >= 1 && kept.ncorner > MAX_WORK) {
+      /* the next level would pass MAX_WORK faces: the bilinear limit faces now (the
+         first level is always made: n-gons become quads there) */
+      mesh_free(&kept);
+      err = sd_emit_level(&em, &cur, level, 1);
+      break;
+    }
+    mesh_free(&cur);
     if (sd_topology(&kept) || sd_refine(&kept, &next) || sd_topology(&next)) {
       mesh_free(&kept);
       err = -1;
@@ -1028,11 +1072,6 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
     mesh_free(&kept);
     cur = next;
     memset(&next, 0, sizeof next);
-    if (cur.nf > MAX_WORK && level >= 1) {
-      /* too much irregular surface for more levels: the bilinear limit faces now */
-      err = sd_emit_level(&em, &cur, level + 1, 1);
-      break;
-    }
   }
 report:
   if (err)

@@ -151,7 +151,7 @@ static void bench_nurbs(int m, int small)
    torus (all regular). */
 static void bench_subdiv(int k, int small)
 {
-  for (int shape = 0; shape < 2; shape++) {
+  for (int shape = 0; shape < 3; shape++) {
     buf b = {0};
     int nf = 0, nv = 0;
     buf faces = {0}, pts = {0};
@@ -187,7 +187,7 @@ static void bench_subdiv(int k, int small)
         }
 #undef ID
       free(id);
-    } else {
+    } else if (shape == 1) {
       int nu = 2 * k, nvv = k;
       for (int j = 0; j < nvv; j++)
         for (int i = 0; i < nu; i++) {
@@ -197,10 +197,22 @@ static void bench_subdiv(int k, int small)
               ((j + 1) % nvv) * nu + (i + 1) % nu, ((j + 1) % nvv) * nu + i);
           nf++, nv++;
         }
+    } else {
+      /* the same torus, each quad split into two triangles (valence 6 everywhere) */
+      int nu = 2 * k, nvv = k;
+      for (int j = 0; j < nvv; j++)
+        for (int i = 0; i < nu; i++) {
+          double a = 2 * 3.14159265358979 * i / nu, c = 2 * 3.14159265358979 * j / nvv;
+          put(&pts, "%.6g %.6g %.6g ", (2 + cos(c)) * cos(a), (2 + cos(c)) * sin(a), sin(c));
+          int q0 = j * nu + i, q1 = j * nu + (i + 1) % nu;
+          int q2 = ((j + 1) % nvv) * nu + (i + 1) % nu, q3 = ((j + 1) % nvv) * nu + i;
+          put(&faces, "%d %d %d  %d %d %d ", q0, q1, q2, q0, q2, q3);
+          nf += 2, nv++;
+        }
     }
     put(&b, "SubdivisionMesh \"catmull-clark\" [");
     for (int f = 0; f < nf; f++)
-      put(&b, "4 ");
+      put(&b, shape == 2 ? "3 " : "4 ");
     put(&b, "] [%s] [] [] [] [] \"P\" [%s]\n", faces.s, pts.s);
     fake_begin();
     double t0 = now();
@@ -208,7 +220,7 @@ static void bench_subdiv(int k, int small)
     double tb = now() - t0, err;
     double rate = eval_all(small ? 4 : 16, &err, 0, 0);
     printf("SubdivisionMesh %s, %d faces: %d pieces, build %.1f ms (%.2f us/face), eval %.1f M "
-           "points/s\n", shape ? "torus (all regular)" : "cube (8 extraordinary vertices)", nf,
+           "points/s\n", shape == 2 ? "triangulated torus (all valence 6)" : shape ? "torus (all regular)" : "cube (8 extraordinary vertices)", nf,
            fake.npieces, tb * 1e3, tb * 1e6 / nf, rate / 1e6);
     fake_end();
     free(b.s), free(faces.s), free(pts.s);
