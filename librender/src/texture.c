@@ -414,7 +414,7 @@ static float shadow_one(const shadow_map *m, const double cs[4][4], const double
   double hs = 0.5 * ((s1 - s0) * o->swidth + o->sblur * m->w);
   double ht = 0.5 * ((t1 - t0) * o->twidth + o->tblur * m->h);
   hs = fmax(hs, 0.5), ht = fmax(ht, 0.5);
-  int ns = o->samples >= 1 ? (int)o->samples : 1;
+  int ns = o->samples >= 1 ? (o->samples < 1024 ? (int)o->samples : 1024) : 1;
   int nx = (int)ceil(sqrt((double)ns)), ny = (ns + nx - 1) / nx;
   uint32_t bits[2];
   float fs = (float)cs_, ft = (float)ct;

@@ -125,9 +125,11 @@ int render_tsys_texture(render_tsys *t, void *h, const render_tex_filter *f, int
     float s = 0.25f * (s0 + s1 + s2 + s3), tt = 0.25f * (t0 + t1 + t2 + t3);
     float dsdx = 0.5f * ((s1 - s0) + (s2 - s3)), dtdx = 0.5f * ((t1 - t0) + (t2 - t3));
     float dsdy = 0.5f * ((s3 - s0) + (s2 - s1)), dtdy = 0.5f * ((t3 - t0) + (t2 - t1));
-    bool ok = rc == 0 &&
+    // NaN or infinite coordinates (a shader's 0/0) read nothing: fill
+    bool finite = std::isfinite(s + tt + dsdx + dtdx + dsdy + dtdy);
+    bool ok = rc == 0 && finite &&
               t->ts->texture(th, pt, o, s, tt, dsdx, dtdx, dsdy, dtdy, nchan, res);
-    if (!ok && rc == 0) {
+    if (!ok && rc == 0 && finite) {
       set_err(err, errlen, t->ts->geterror());
       rc = -1;
     }
@@ -154,9 +156,9 @@ int render_tsys_environment(render_tsys *t, void *h, const render_tex_filter *f,
     Imath::V3f R = 0.25f * (d[0] + d[1] + d[2] + d[3]);
     Imath::V3f dRdx = 0.5f * ((d[1] - d[0]) + (d[2] - d[3]));
     Imath::V3f dRdy = 0.5f * ((d[3] - d[0]) + (d[2] - d[1]));
-    bool ok = rc == 0 && R.length2() > 0 &&
-              t->ts->environment(th, pt, o, R, dRdx, dRdy, nchan, res);
-    if (!ok && rc == 0 && R.length2() > 0) {
+    bool usable = R.length2() > 0 && std::isfinite(R.length2() + dRdx.length2() + dRdy.length2());
+    bool ok = rc == 0 && usable && t->ts->environment(th, pt, o, R, dRdx, dRdy, nchan, res);
+    if (!ok && rc == 0 && usable) {
       set_err(err, errlen, t->ts->geterror());
       rc = -1;
     }

@@ -616,6 +616,32 @@ static void test_missing(void **state)
   render_textures_destroy(t);
 }
 
+static void test_bad_values(void **state)
+{
+  (void)state;
+  /* NaN / infinite coordinates and directions, absurd sample counts: the fill, no crash */
+  render_textures *t2 = make_textures();
+  slvm_texopts o = defaults();
+  o.fill = 0.25f;
+  float out[2];
+  make_checker(t2, "periodic", "periodic");
+  assert_float_equal(tex1(t2, checker_tex, NAN, 0.5f, 0.01f, &o), 0.25, 0);
+  assert_float_equal(tex1(t2, checker_tex, 0.5f, INFINITY, 0.01f, &o), 0.25, 0);
+  float dn[3] = {NAN, 0, 1}, dz[3] = {0, 0, 0};
+  const float *dirn[4] = {dn, dn, dn, dn}, *dirz[4] = {dz, dz, dz, dz};
+  make_half_shadow(t2);
+  assert_int_equal(render_environment_lookup(t2, checker_tex, 2, &o, 1, NULL, dirn, out), 0);
+  assert_float_equal(out[0], 0.25, 0);
+  assert_int_equal(render_environment_lookup(t2, checker_tex, 2, &o, 1, NULL, dirz, out), 0);
+  assert_float_equal(out[0], 0.25, 0);
+  assert_float_equal(shadow1(t2, shadow_map_path, NAN, 0, 2, &o), 0, 0);
+  o.samples = 1e30f;
+  assert_float_equal(shadow1(t2, shadow_map_path, -0.5f, 0.2f, 2, &o), 1, 0);
+  o.samples = 16;
+  assert_int_equal(nerrors, 0);
+  render_textures_destroy(t2);
+}
+
 static void test_corrupt(void **state)
 {
   (void)state;
@@ -674,6 +700,7 @@ int main(void)
       cmocka_unit_test(test_shadow_drivers),
       cmocka_unit_test(test_threads),
       cmocka_unit_test(test_missing),
+      cmocka_unit_test(test_bad_values),
       cmocka_unit_test(test_corrupt),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
