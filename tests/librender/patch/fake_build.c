@@ -34,6 +34,8 @@ render_geom *render_geom_new(render_build *b, const ri_call *c, void *data,
   g->refs = 1;
   g->state = ri_state_current();
   g->nxkeys = 1;
+  for (int i = 0; i < 4; i++) /* object space is camera space here */
+    g->obj_to_cam[0][i][i] = 1;
   g->npkeys = c->nkeys > 1 ? (c->nkeys < RENDER_MAX_KEYS ? c->nkeys : RENDER_MAX_KEYS) : 1;
   for (int k = 0; k < g->npkeys; k++)
     g->ptimes[k] = c->times ? c->times[k] : 0;
@@ -162,7 +164,7 @@ void render_build_msg(render_build *b, int severity, const char *fmt, ...)
 const render_camera *render_build_camera(const render_build *b)
 {
   (void)b;
-  return NULL;
+  return fake.cam;
 }
 
 /* ---- the "patchtest" backend ---- */
@@ -228,12 +230,15 @@ void fake_reset(void)
   for (int i = 0; i < fake.npieces; i++)
     render_geom_unref(fake.pieces[i].geom);
   free(fake.pieces);
+  const render_camera *cam = fake.cam;
   memset(&fake, 0, sizeof fake);
+  fake.cam = cam; /* kept until the test changes it */
 }
 
 void fake_begin(void)
 {
   fake_reset();
+  fake.cam = NULL; /* a test sets its camera after fake_begin */
   ri_backend_register("patchtest", factory, NULL);
   RiErrorHandler(record_ri);
   RiBegin("patchtest");

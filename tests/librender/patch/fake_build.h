@@ -15,6 +15,7 @@ typedef struct fake_state {
   int nri;                /* RiErrorHandler calls (libri's front end) */
   char rimsg[512];
   int built, failed;      /* builder calls, and how many returned an error */
+  const render_camera *cam; /* what render_build_camera gives (NULL: none) */
 } fake_state;
 
 extern fake_state fake;

@@ -122,6 +122,32 @@ static void test_cube(void **state)
   fake_end();
 }
 
+/* Seen small (an orthographic camera, 5 pixels a unit: faces 10 pixels wide), irregular
+   faces stop refining at 2 pixels: far fewer pieces than the 384 of full depth, the same
+   tiling and the same limit points. */
+static void test_cube_small_on_screen(void **state)
+{
+  (void)state;
+  static render_camera cam; /* static: fake.cam must outlive a failed assertion */
+  memset(&cam, 0, sizeof cam);
+  cam.cam_to_raster[0][0] = cam.cam_to_raster[1][1] = 5;
+  cam.cam_to_raster[2][2] = cam.cam_to_raster[3][3] = 1;
+  cam.cam_to_raster[3][0] = cam.cam_to_raster[3][1] = 100;
+  fake_begin();
+  fake.cam = &cam;
+  cube_rib("[] [] [] []", "");
+  print_message("cube 10 pixels a face: %d pieces\n", fake.npieces);
+  assert_true(fake.npieces < 384 / 2);
+  check_tiling(6);
+  float P[3];
+  eval_at(1, 0, 0, P);
+  assert_float_equal(P[0], -0.5, 1e-6);
+  assert_float_equal(P[2], 0.5, 1e-6);
+  check_shared_edges();
+  fake.cam = NULL;
+  fake_end();
+}
+
 /* A 6 x 6 grid: without interpolateboundary only the 3 x 3 faces away from the boundary
    are rendered, each exactly the B-spline patch of its 16 neighbours. */
 static void test_regular_grid(void **state)
@@ -512,6 +538,7 @@ int main(void)
 {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(test_cube),
+    cmocka_unit_test(test_cube_small_on_screen),
     cmocka_unit_test(test_regular_grid),
     cmocka_unit_test(test_interpolate_boundary),
     cmocka_unit_test(test_boundary_patches),
