@@ -569,7 +569,7 @@ int render_make(render_textures *t, const ri_call *c)
   char *in[6] = {0};
   int nin = c->req == GOBO_REQ_MakeCubeFaceEnvironment ? 6 : 1, rc = RENDER_OK;
   const char *out = c->args[nin].s;
-  render_make_opts o = {NULL, NULL, NULL, 1, 1, 90};
+  render_make_opts o = {NULL, NULL, NULL, 1, 1, 90, NULL};
   int kind = RENDER_MAKE_TEXTURE;
   switch (c->req) {
   case GOBO_REQ_MakeTexture:
@@ -596,6 +596,17 @@ int render_make(render_textures *t, const ri_call *c)
   if (!out || !*out) {
     render_msg(&t->msg, RENDER_ERROR, "%s: no texture file named", req);
     return RENDER_EBADARG;
+  }
+  /* the parameter list: "compression" (not for shadows: float depths stay zip); the rest
+     is said to be ignored, as a parameter nobody reads must be */
+  for (int i = 0; i < c->nparams; i++) {
+    const ri_param *p = &c->params[i];
+    if (!strcmp(p->name, "compression") && p->decl.type == GOBO_TYPE_STRING && p->nvalues == 1 &&
+        c->req != GOBO_REQ_MakeShadow)
+      o.compression = ((const RtString *)p->value)[0];
+    else
+      render_msg(&t->msg, RENDER_WARNING, "%s \"%s\": parameter \"%s\" is not known: ignored",
+                 req, out ? out : "", p->name);
   }
   static const char *wraps[] = {"periodic", "black", "clamp"};
   const char *wv[2] = {o.swrap, o.twrap};

@@ -88,6 +88,7 @@ typedef struct render_make_opts {
   const char *filter;        /* RenderMan filter name ("gaussian", "box", ...), or NULL */
   float swidth, twidth;
   float fov;                 /* cube faces: the field of view of each face, degrees */
+  const char *compression;   /* "compression" parameter: "zip" (NULL), "lzw", "none", ... */
 } render_make_opts;
 enum { RENDER_MAKE_TEXTURE, RENDER_MAKE_LATLONG, RENDER_MAKE_CUBE };
 /* in: 1 picture, or 6 (px nx py ny pz nz) for RENDER_MAKE_CUBE.  0, or -1 and err. */

@@ -303,6 +303,7 @@ int render_tsys_make(int kind, const char *const *in, const char *out,
   config.tile_depth = 1;
   config.attribute("maketx:fileformatname", gobo_texture_format(out));
   config.attribute("Software", "Gobo librender");
+  if (o->compression && *o->compression) config.attribute("compression", o->compression);
   std::string warn;
   if (o->filter && *o->filter) {
     const char *f = oiio_filter(o->filter);

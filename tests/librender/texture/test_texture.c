@@ -613,6 +613,23 @@ static void test_missing(void **state)
   a[2] = S("sideways");
   assert_int_not_equal(render_make(t, &c), 0);
   assert_non_null(strstr(last_error, "sideways"));
+  /* a parameter nobody reads is said to be ignored; "compression" is read */
+  float px[4 * 3] = {0};
+  char pic[4096];
+  snprintf(pic, sizeof pic, "%s", tu_temp_path(".ppm"));
+  write_ppm(pic, 2, 2, px);
+  RtString none = "none";
+  RtFloat one = 1;
+  ri_param ps[2] = {{"compression", "compression", {GOBO_CLASS_UNIFORM, GOBO_TYPE_STRING, 1},
+                     GOBO_DECL_RAW, 1, &none},
+                    {"resize", "resize", {GOBO_CLASS_UNIFORM, GOBO_TYPE_FLOAT, 1},
+                     GOBO_DECL_RAW, 1, &one}};
+  a[0] = S(pic), a[2] = S("clamp");
+  c.nparams = 2, c.params = ps;
+  int w0 = nwarnings;
+  assert_int_equal(render_make(t, &c), 0);
+  assert_int_equal(nwarnings, w0 + 1);
+  assert_non_null(strstr(last_error, "resize"));
   render_textures_destroy(t);
 }
 
