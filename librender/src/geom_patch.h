@@ -47,6 +47,8 @@ extern const render_patch_class geom_bez_class_nobound;
 /* A set for geom g (its vertex variables give dim); NULL when out of memory. */
 geom_bez_set *geom_bez_set_create(const render_geom *g, int rational);
 void geom_bez_set_free(void *set); /* the geom's free_data; accepts NULL */
+/* A new set made g's data (and geom_bez_set_free its free_data); NULL (reported). */
+geom_bez_set *geom_bez_attach(render_build *b, render_geom *g, int rational);
 
 /* The per-vertex data of one control mesh, in the layout of a control point: P of every
    key (pts[k]: 3 floats per vertex; hw: the w's of key k, or NULL for 1), then g's vertex

@@ -34,6 +34,18 @@ geom_bez_set *geom_bez_set_create(const render_geom *g, int rational)
   return s;
 }
 
+geom_bez_set *geom_bez_attach(render_build *b, render_geom *g, int rational)
+{
+  geom_bez_set *s = geom_bez_set_create(g, rational);
+  if (!s) {
+    render_build_msg(b, RENDER_ERROR, "out of memory");
+    return NULL;
+  }
+  g->data = s;
+  g->free_data = geom_bez_set_free;
+  return s;
+}
+
 void geom_bez_set_free(void *data)
 {
   geom_bez_set *s = data;

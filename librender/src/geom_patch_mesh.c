@@ -52,17 +52,22 @@ static void free_points(int nk, float **pts, float **hw)
     free(pts[k]), free(hw[k]);
 }
 
-/* The geom's data: an empty Bezier set (geom_patch.h).  0, or -1 (reported). */
-static int attach_set(render_build *b, render_geom *g, int rational)
+/* The nu x nv control points of call c as control-point data (geom_bez_vertex_data) of a
+   new Bezier set made g's data, rational when a w differs from 1.  NULL (reported). */
+static float *control_data(render_build *b, const ri_call *c, render_geom *g, int nu, int nv)
 {
-  geom_bez_set *s = geom_bez_set_create(g, rational);
-  if (!s) {
-    render_build_msg(b, RENDER_ERROR, "out of memory");
-    return -1;
+  int nk = g->npkeys > 0 ? g->npkeys : 1, rational = 0;
+  float *pts[RENDER_MAX_KEYS] = {0}, *hw[RENDER_MAX_KEYS] = {0};
+  if (get_points(b, c, g, nu, nv, pts, hw, &rational))
+    return NULL;
+  float *vd = NULL;
+  if (geom_bez_attach(b, g, rational)) {
+    vd = geom_bez_vertex_data(g->data, g, nu * nv, pts, hw);
+    if (!vd)
+      render_build_msg(b, RENDER_ERROR, "out of memory");
   }
-  g->data = s;
-  g->free_data = geom_bez_set_free;
-  return 0;
+  free_points(nk, pts, hw);
+  return vd;
 }
 
 /* 1 when every P coordinate of Bezier patch i is finite (NaN or Inf: the piece is dropped,
@@ -157,20 +162,12 @@ static int build_mesh(render_build *b, const ri_call *c, int cubic, int nu, int 
     render_geom_unref(g);
     return -1;
   }
-  int nk = g->npkeys > 0 ? g->npkeys : 1, rational = 0;
-  float *pts[RENDER_MAX_KEYS] = {0}, *hw[RENDER_MAX_KEYS] = {0};
-  if (get_points(b, c, g, nu, nv, pts, hw, &rational) || attach_set(b, g, rational)) {
+  float *vd = control_data(b, c, g, nu, nv);
+  if (!vd) {
     render_geom_unref(g);
     return -1;
   }
   geom_bez_set *s = g->data;
-  float *vd = geom_bez_vertex_data(s, g, nu * nv, pts, hw);
-  free_points(nk, pts, hw);
-  if (!vd) {
-    render_build_msg(b, RENDER_ERROR, "out of memory");
-    render_geom_unref(g);
-    return -1;
-  }
   int ns = cubic ? 4 : 2, deg = ns - 1, nvu = uper ? npu : npu + 1, nvv = vper ? npv : npv + 1;
   int err = 0, dropped = 0;
   for (int pj = 0; pj < npv && !err; pj++)
@@ -203,18 +200,23 @@ static int build_mesh(render_build *b, const ri_call *c, int cubic, int nu, int 
   return err;
 }
 
-int geom_build_patch(render_build *b, const ri_call *c)
+/* "bilinear" 0, "bicubic" 1, else -1 (reported). */
+static int patch_type(render_build *b, const ri_call *c)
 {
   const char *t = c->args[0].s ? c->args[0].s : "";
-  int cubic;
   if (!strcmp(t, "bilinear"))
-    cubic = 0;
-  else if (!strcmp(t, "bicubic"))
-    cubic = 1;
-  else {
-    render_build_msg(b, RENDER_ERROR, "unknown type \"%s\"", t);
+    return 0;
+  if (!strcmp(t, "bicubic"))
+    return 1;
+  render_build_msg(b, RENDER_ERROR, "unknown type \"%s\"", t);
+  return -1;
+}
+
+int geom_build_patch(render_build *b, const ri_call *c)
+{
+  int cubic = patch_type(b, c);
+  if (cubic < 0)
     return -1;
-  }
   return build_mesh(b, c, cubic, cubic ? 4 : 2, 0, cubic ? 4 : 2, 0);
 }
 
@@ -231,16 +233,9 @@ static int wrap_of(render_build *b, const char *w, const char *dir)
 
 int geom_build_patch_mesh(render_build *b, const ri_call *c)
 {
-  const char *t = c->args[0].s ? c->args[0].s : "";
-  int cubic;
-  if (!strcmp(t, "bilinear"))
-    cubic = 0;
-  else if (!strcmp(t, "bicubic"))
-    cubic = 1;
-  else {
-    render_build_msg(b, RENDER_ERROR, "unknown type \"%s\"", t);
+  int cubic = patch_type(b, c);
+  if (cubic < 0)
     return -1;
-  }
   int uper = wrap_of(b, c->args[2].s, "u"), vper = wrap_of(b, c->args[4].s, "v");
   if (uper < 0 || vper < 0)
     return -1;
@@ -325,15 +320,12 @@ int geom_build_nupatch(render_build *b, const ri_call *c)
   render_geom *g = render_geom_new(b, c, NULL, NULL);
   if (!g)
     return -1;
-  int nk = g->npkeys > 0 ? g->npkeys : 1, rational = 0;
-  float *pts[RENDER_MAX_KEYS] = {0}, *hw[RENDER_MAX_KEYS] = {0};
-  if (get_points(b, c, g, nu, nv, pts, hw, &rational) || attach_set(b, g, rational)) {
+  float *vd = control_data(b, c, g, nu, nv);
+  if (!vd) {
     render_geom_unref(g);
     return -1;
   }
   geom_bez_set *s = g->data;
-  float *vd = geom_bez_vertex_data(s, g, nu * nv, pts, hw);
-  free_points(nk, pts, hw);
   double *cu = malloc(sizeof(double) * uo * uo), *cv = malloc(sizeof(double) * vo * vo);
   int *idx = malloc(sizeof(int) * uo * vo);
   int err = 0, dropped = 0;

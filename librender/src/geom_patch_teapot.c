@@ -137,14 +137,11 @@ int render_geom_teapot(render_build *b, const ri_call *c)
   render_geom *g = render_geom_new(b, c, NULL, NULL);
   if (!g)
     return -1;
-  geom_bez_set *s = geom_bez_set_create(g, 0);
+  geom_bez_set *s = geom_bez_attach(b, g, 0);
   if (!s) {
-    render_build_msg(b, RENDER_ERROR, "out of memory");
     render_geom_unref(g);
     return -1;
   }
-  g->data = s;
-  g->free_data = geom_bez_set_free;
   /* a Geometry call counts one item per class: every key gets the same points, and
      vertex variables (one item) are spread over every point */
   float *pts[RENDER_MAX_KEYS];

@@ -919,14 +919,11 @@ int geom_build_subdiv(render_build *b, const ri_call *c)
   render_geom *g = render_geom_new(b, c, NULL, NULL);
   if (!g)
     return -1;
-  geom_bez_set *set = geom_bez_set_create(g, 0);
+  geom_bez_set *set = geom_bez_attach(b, g, 0);
   if (!set) {
-    render_build_msg(b, RENDER_ERROR, "out of memory");
     render_geom_unref(g);
     return -1;
   }
-  g->data = set;
-  g->free_data = geom_bez_set_free;
   int nk = set->npkeys, err = 0;
   float *pts[RENDER_MAX_KEYS] = {0}, *hw[RENDER_MAX_KEYS] = {0};
   for (int k = 0; k < nk && !err; k++) {

@@ -262,3 +262,16 @@ void fake_eval(int i, float u, float v, float P[3])
   const render_patch *p = &fake.pieces[i];
   p->cls->eval(p, 0, 1, &u, &v, P);
 }
+
+int fake_all_rejected(const char *const *ribs, int n)
+{
+  for (int i = 0; i < n; i++) {
+    fake_begin();
+    fake_rib(ribs[i]);
+    int ok = fake.npieces == 0 && fake.nri + fake.nerrors > 0;
+    fake_end();
+    if (!ok)
+      return i;
+  }
+  return -1;
+}

@@ -29,6 +29,10 @@ void fake_reset(void);
 /* Reads RIB text into the world. */
 void fake_rib(const char *text);
 
+/* Reads each of the n RIB texts alone: -1 when every one made no piece and an error (from
+   libri or the builder), else the index of the first that did not. */
+int fake_all_rejected(const char *const *ribs, int n);
+
 /* P of piece i at (u, v) of its class square. */
 void fake_eval(int i, float u, float v, float P[3]);
 

@@ -483,14 +483,9 @@ static void test_bad_input(void **state)
     /* empty u range */
     "NuPatch 2 2 [0 0 1 1] 2 3 2 2 [0 0 1 1] 0 1 \"P\" [0 0 0 1 0 0 0 1 0 1 1 0]\n",
   };
-  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-    fake_begin();
-    fake_rib(bad[i]);
-    assert_int_equal(fake.npieces, 0);
-    if (fake.nri + fake.nerrors == 0)
-      fail_msg("no error for: %s", bad[i]);
-    fake_end();
-  }
+  int first = fake_all_rejected(bad, (int)(sizeof bad / sizeof bad[0]));
+  if (first >= 0)
+    fail_msg("pieces or no error for: %s", bad[first]);
   /* NaN positions: the subpatch is dropped with a warning, the others stay */
   fake_begin();
   fake_rib("PatchMesh \"bilinear\" 3 \"nonperiodic\" 2 \"nonperiodic\" \"P\" ["

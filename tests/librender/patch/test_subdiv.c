@@ -430,14 +430,9 @@ static void test_bad_input(void **state)
     "SubdivisionMesh \"catmull-clark\" [2 4] [0 1 0 1 2 3] [] [] [] [] "
     "\"P\" [0 0 0 1 0 0 1 1 0 0 1 0]\n",
   };
-  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-    fake_begin();
-    fake_rib(bad[i]);
-    assert_int_equal(fake.npieces, 0);
-    if (fake.nri + fake.nerrors == 0)
-      fail_msg("no error for: %s", bad[i]);
-    fake_end();
-  }
+  int first = fake_all_rejected(bad, (int)(sizeof bad / sizeof bad[0]));
+  if (first >= 0)
+    fail_msg("pieces or no error for: %s", bad[first]);
   /* an unknown tag is a warning; the mesh renders */
   fake_begin();
   fake_rib("SubdivisionMesh \"catmull-clark\" [4] [0 1 2 3] [\"interpolateboundary\" \"wibble\"]"
