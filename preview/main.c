@@ -131,8 +131,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "slpreview: %s shader \"%s\" (compiled into %s)\n",
                 pv_role_name(pv_shader_role(app.shader)), pv_shader_name(app.shader),
                 pv_shader_dir(app.shader));
-    if (shader_path)
-        app.watch_mtime = pv_watch_mtime(shader_path);
+    app.watch_mtime = pv_watch_mtime(pv_shader_path(app.shader)); /* the default's too */
     for (int i = 0; i < nsets; i++) {
         char name[PV_NAME_MAX];
         const char *value;

@@ -270,6 +270,10 @@ static void issue_object(const pv_frame *f)
     plist_fill(&pl, f);
     RiAttributeBegin();
     RiShadingRate(f->rate);
+    /* closed quadrics (outward normals by RI's definition): a renderer that
+       culls back faces may skip half the shading */
+    if (f->object == PV_SPHERE || f->object == PV_TORUS)
+        RiSides(1);
     switch (f->role) {
     case PV_ROLE_SURFACE:
         RiSurfaceV(pl.shader, pl.n, pl.tok, pl.val);

@@ -58,6 +58,7 @@ typedef struct win {
     pv_app *app;
     worker wk;
     int pending;      /* a request is queued or rendering */
+    int dirty;        /* frames to draw: an event came or a re-shade arrived */
     GLFWwindow *w;
     pv_gl *gl;
     int need_shade;   /* 0 none, 1 coarse, 2 full */
@@ -180,15 +181,16 @@ static void reshade(win *W, int full)
     W->pending = 1;
 }
 
-/* A finished frame becomes the one on screen (its grids swapped in). */
-static void collect(win *W)
+/* A finished frame becomes the one on screen (its grids swapped in); 1 when
+   one came. */
+static int collect(win *W)
 {
     worker *k = &W->wk;
     pv_app *app = W->app;
     pthread_mutex_lock(&k->lock);
     if (!k->done) {
         pthread_mutex_unlock(&k->lock);
-        return;
+        return 0;
     }
     k->done = 0;
     if (k->rc == 0) {
@@ -212,6 +214,7 @@ static void collect(win *W)
                 k->ms, app->mesh.points);
     W->pending = k->busy || k->have_req;
     pthread_mutex_unlock(&k->lock);
+    return 1;
 }
 
 static void screenshot(win *W, const char *path)
@@ -427,10 +430,26 @@ static void mouse(win *W)
     W->my = y;
 }
 
+/* Any input or exposure: draw again (ImGui settles its hover state over a
+   couple of frames).  Nothing else redraws an unchanged frame: on a software
+   GL (llvmpipe) idle redraws would take the cores from the re-shade. */
+static void touch(GLFWwindow *w)
+{
+    win *W = glfwGetWindowUserPointer(w);
+    if (W)
+        W->dirty = 3;
+}
+static void cursor_cb(GLFWwindow *w, double x, double y) { (void)x, (void)y; touch(w); }
+static void button_cb(GLFWwindow *w, int b, int a, int m) { (void)b, (void)a, (void)m; touch(w); }
+static void scroll_cb(GLFWwindow *w, double x, double y) { (void)x, (void)y; touch(w); }
+static void char_cb(GLFWwindow *w, unsigned c) { (void)c; touch(w); }
+static void size_cb(GLFWwindow *w, int x, int y) { (void)x, (void)y; touch(w); }
+
 static void key_cb(GLFWwindow *w, int key, int scancode, int action, int mods)
 {
     (void)scancode;
     (void)mods;
+    touch(w);
     win *W = glfwGetWindowUserPointer(w);
 #ifdef PV_HAVE_PANEL
     if (pv_panel_wants_keyboard())
@@ -502,6 +521,13 @@ int pv_window_run(pv_app *app, const char *script)
     }
     glfwSetWindowUserPointer(W.w, &W);
     glfwSetKeyCallback(W.w, key_cb);
+    glfwSetCursorPosCallback(W.w, cursor_cb);
+    glfwSetMouseButtonCallback(W.w, button_cb);
+    glfwSetScrollCallback(W.w, scroll_cb);
+    glfwSetCharCallback(W.w, char_cb);
+    glfwSetFramebufferSizeCallback(W.w, size_cb);
+    glfwSetWindowRefreshCallback(W.w, touch);
+    W.dirty = 3;
 #ifdef PV_HAVE_PANEL
     pv_panel_init(W.w); /* installs its callbacks, chaining to ours */
 #endif
@@ -509,12 +535,15 @@ int pv_window_run(pv_app *app, const char *script)
     double last_poll = pv_now_ms(), fps_t0 = pv_now_ms(), fps = 0;
     int frames = 0;
     while (!W.quit && !glfwWindowShouldClose(W.w)) {
+        /* while the worker renders, wait for it (briefly, so its frame shows soon) */
+        int refine = W.coarse_shown && !W.pending;
         if (script)
-            glfwPollEvents();
+            glfwWaitEventsTimeout(W.pending ? 0.002 : 0.0);
         else
-            glfwWaitEventsTimeout(W.need_shade || W.coarse_shown ? 0.0 : W.pending ? 0.01 : 0.25);
+            glfwWaitEventsTimeout(W.dirty || W.need_shade || refine ? 0.0 : W.pending ? 0.004 : 0.25);
         mouse(&W);
-        collect(&W);
+        if (collect(&W))
+            W.dirty = W.dirty > 1 ? W.dirty : 1;
         double now = pv_now_ms();
         if (now - last_poll > 500 && worker_idle(&W.wk)) {
             last_poll = now;
@@ -532,6 +561,12 @@ int pv_window_run(pv_app *app, const char *script)
             app->cam.height = fh;
             W.need_shade = 2;
         }
+        /* scripts step on idle frames; otherwise draw only what changed */
+        refine = W.coarse_shown && !W.pending;
+        if (!(W.dirty > 0 || W.need_shade || refine || (W.script && !W.pending)))
+            continue;
+        if (W.dirty > 0)
+            W.dirty--;
 #ifdef PV_HAVE_PANEL
         pv_panel_state st = {0, 0, 0, 0, app->object, app->shading_rate};
         pv_panel_frame(app, &st, fps);

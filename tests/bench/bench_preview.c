@@ -5,7 +5,9 @@
  * held), for plastic and an 8-octave turbulence shader.
  *
  * Prints ms per re-shade (best and mean of N runs, wall clock: dicing and
- * shading in librender, the copy into the mesh) and the shaded points.
+ * shading in librender, the copy into the mesh), the CPU ms of the best run
+ * over every thread (what a loaded machine does not inflate), and the shaded
+ * points.
  * --small: one 64x64 run of each.  --threads N: the renderer's threads
  * (0, the default: one per core). */
 #include "pv_int.h"
@@ -13,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 static int run(const char *label, const char *path, int size, float rate, int runs, int threads)
 {
@@ -27,19 +30,23 @@ static int run(const char *label, const char *path, int size, float rate, int ru
         return 0;
     }
     pv_camera_init(&app.cam, size, size);
-    double best = 1e30, sum = 0;
+    double best = 1e30, sum = 0, cpu_best = 0;
     for (int i = 0; i < runs; i++) {
+        clock_t c0 = clock();
         if (pv_app_shade(&app, rate) < 0) {
             printf("%-24s %4d  %5g  error: %s\n", label, size, rate, app.error);
             pv_app_finish(&app);
             return 1;
         }
+        double cpu = (double)(clock() - c0) * 1000.0 / CLOCKS_PER_SEC;
         sum += app.shade_ms;
-        if (app.shade_ms < best)
+        if (app.shade_ms < best) {
             best = app.shade_ms;
+            cpu_best = cpu;
+        }
     }
-    printf("%-24s %4d  %5g  %8ld  %9.2f  %9.2f\n", label, size, rate, app.mesh.points, best,
-           sum / runs);
+    printf("%-24s %4d  %5g  %8ld  %9.2f  %9.2f  %9.2f\n", label, size, rate, app.mesh.points,
+           best, sum / runs, cpu_best);
     pv_app_finish(&app);
     return 0;
 }
@@ -61,7 +68,7 @@ int main(int argc, char **argv)
     snprintf(plastic, sizeof plastic, "%s/shaders/plastic.sl", root ? root : ".");
     snprintf(turb, sizeof turb, "%s/tests/preview/turb8.sl", root ? root : ".");
     printf("slpreview re-shade through librender, threads %d (0: one per core)\n", threads);
-    printf("shader                   size   rate    points    best ms    mean ms\n");
+    printf("shader                   size   rate    points    best ms    mean ms     cpu ms\n");
     int rc = 0;
     for (int s = 0; s < nsizes; s++)
         for (int r = 0; r < 2; r++) {
