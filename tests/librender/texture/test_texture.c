@@ -195,6 +195,18 @@ static void test_channels_and_search_path(void **state)
   assert_float_equal(out[1], 1.0, 0.01);
   assert_float_equal(out[2], 0.5, 1e-6);
   assert_int_equal(nerrors, 0);
+  /* a one-channel image read as a colour is grey; a fourth channel is the fill */
+  char gray[4096];
+  snprintf(gray, sizeof gray, "%s", tu_temp_path(".pgm"));
+  unsigned char pgm[64];
+  int hl = snprintf((char *)pgm, sizeof pgm, "P5\n4 4\n255\n");
+  memset(pgm + hl, 51, 16); /* 0.2 */
+  assert_int_equal(tu_write_file(gray, pgm, (size_t)hl + 16), 0);
+  float out4[4];
+  o.first_channel = 0;
+  assert_int_equal(render_texture_lookup(t, gray, 4, &o, 1, NULL, st, out4), 0);
+  for (int k = 0; k < 3; k++) assert_float_equal(out4[k], 0.2, 0.01);
+  assert_float_equal(out4[3], 0.5, 1e-6);
   /* textureinfo */
   float f[16];
   const char *s[1] = {NULL};
