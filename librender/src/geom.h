@@ -59,9 +59,6 @@ typedef struct render_geom {
   render_pv *pv;            /* of key 0 */
   void *data;               /* the class's shared data (control points, topology...) */
   void (*free_data)(void *data);
-  /* Added by the pipeline (render-core; geometry files leave it alone): what shading
-     needs, shared by the pieces (pipeline.c). */
-  struct render_geom_info *info;
 } render_geom;
 
 /* Index of the primitive variable called name in g->pv, or -1. */

@@ -81,8 +81,6 @@ render_tsys *render_tsys_create(void)
   t->ts->attribute("automip", 1);
   t->ts->attribute("autotile", 64);
   t->ts->attribute("latlong_up", "z");
-  // A one-channel map read as a colour is grey (replicated), as RenderMan renderers answer.
-  t->ts->attribute("gray_to_rgb", 1);
   return t;
 }
 
