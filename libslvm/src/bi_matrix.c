@@ -240,3 +240,20 @@ BI_FORWARD(bi_translate_m, premul, 0)
 BI_FORWARD(bi_rotate_m, premul, 1)
 BI_FORWARD(bi_scale_m, premul, 2)
 
+/* __spacematrix(from, to): the space matrix (p' = p * m) as the core gives it,
+   all 16 entries: a perspective space's last column is kept, which building
+   the matrix from transformed basis vectors would lose.  Space names are
+   read at the first point (slc passes literals). */
+void bi_spacematrix(slvm_exec *ex, slvm_val *ret, const slvm_val *args, int nargs)
+{
+    float m[16];
+    const char *from = args[0].s && args[0].s[0] ? args[0].s[0] : "";
+    const char *to = args[1].s && args[1].s[0] ? args[1].s[0] : "";
+    (void)nargs;
+    if (slvm_exec_space(ex, from, to, m) != 0) {
+        slvm_exec_fail(ex, "unknown coordinate system: '%s' to '%s'", from, to);
+        slvm_m_identity(m);
+    }
+    bi_view r = bi_view_of(ex, ret);
+    BI_FOR(ex, ret, i) bi_vputm(&r, i, m);
+}

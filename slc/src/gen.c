@@ -402,36 +402,12 @@ static uint32_t space_cast(gen *g, uint32_t v, int type, const char *space, slc_
             return v;
         break;
     case TY_MATRIX: {
-        /* (current -> space) built from the images of the basis vectors
-           and the origin (affine spaces), then times v */
-        uint32_t sp = kstring(g, space), cur = kstring(g, "current");
-        uint32_t ops[17];
-        int k = 1;
-        for (int row = 0; row < 4; row++) {
-            uint32_t r;
-            if (row < 3) {
-                uint32_t e = slo_const_triple(g->b, SLVM_T_VECTOR, row == 0, row == 1, row == 2);
-                note(g, e, TY_VECTOR, 0, 0);
-                uint32_t args[3] = {cur, sp, e};
-                r = tmp(g, TY_VECTOR, 0);
-                slo_emit_call(g->b, "vector vtransform(string, string, vector)", r, 3, args);
-            } else {
-                uint32_t o = slo_const_triple(g->b, SLVM_T_POINT, 0, 0, 0);
-                note(g, o, TY_POINT, 0, 0);
-                uint32_t args[3] = {cur, sp, o};
-                r = tmp(g, TY_POINT, 0);
-                slo_emit_call(g->b, "point transform(string, string, point)", r, 3, args);
-            }
-            for (uint32_t col = 0; col < 3; col++) {
-                uint32_t f = tmp(g, TY_FLOAT, 0);
-                emit3(g, SLVM_OP_GETC, f, r, col);
-                ops[k++] = f;
-            }
-            ops[k++] = kfloat(g, row == 3 ? 1 : 0);
-        }
+        /* (current -> space) as the host gives it, all 16 entries (a matrix
+           built from transformed basis vectors would drop a perspective
+           space's last column), then times v */
+        uint32_t args[2] = {kstring(g, "current"), kstring(g, space)};
         uint32_t m = tmp(g, TY_MATRIX, 0);
-        ops[0] = m;
-        slo_emitv(g->b, SLVM_OP_MAT16, 17, ops);
+        slo_emit_call(g->b, "matrix __spacematrix(string, string)", m, 2, args);
         uint32_t d = tmp(g, TY_MATRIX, rvar(g, v));
         emit3(g, SLVM_OP_MULMM, d, m, coerce(g, v, TY_MATRIX));
         return d;

@@ -55,14 +55,30 @@ static slvm_shader *compile_src(const char *src)
     return sh;
 }
 
+/* "NDC" is a perspective space here: p * M = (x, y, z, z), so the point
+   transform divides by z and the matrix has a non-zero last column. */
+static int persp_space(void *user, const char *from, const char *to, float m[16])
+{
+    (void)user;
+    if (strcmp(from, "current") != 0 || strcmp(to, "NDC") != 0)
+        return -1;
+    memset(m, 0, 16 * sizeof *m);
+    m[0] = m[5] = m[10] = 1;
+    m[11] = 1;   /* row 2, column 3 */
+    return 0;
+}
+
 /* Runs sh over a grid whose P is offset by `grid` (a different grid per
-   value), Ci into ci (3 NPTS floats).  No cmocka calls: threads use it. */
-static int run_grid(const slvm_shader *sh, float grid, float *ci)
+   value), Ci into ci (3 NPTS floats); persp: the host's space callback is
+   persp_space.  No cmocka calls: threads use it. */
+static int run_grid_host(const slvm_shader *sh, float grid, float *ci, int persp)
 {
     float p[3 * NPTS], n[3 * NPTS];
     slvm_instance *inst = slvm_instance_create(sh);
     slvm_host host;
     memset(&host, 0, sizeof host);
+    if (persp)
+        host.space = persp_space;
     for (int k = 0; k < NPTS; k++)
         for (int c = 0; c < 3; c++) {
             p[c * NPTS + k] = (float)(k + c) + grid;
@@ -81,6 +97,8 @@ static int run_grid(const slvm_shader *sh, float grid, float *ci)
     slvm_instance_destroy(inst);
     return rc;
 }
+
+static int run_grid(const slvm_shader *sh, float grid, float *ci) { return run_grid_host(sh, grid, ci, 0); }
 
 /* Compiles src, runs it with N = normal (per point: nz = +1, or tilted), Ci read back. */
 static void run_src(const char *src, int with_trace, int tilt)
@@ -247,6 +265,26 @@ static void test_random_deterministic(void **state)
     slvm_shader_destroy(sh);
 }
 
+/* matrix "NDC" 1 in a perspective space: the whole matrix, last column
+   included, so transform(m, P) is transform("NDC", P) (divided by w).  A
+   matrix built from transformed basis vectors would have m[2][3] == 0. */
+static void test_matrix_cast_perspective(void **state)
+{
+    (void)state;
+    slvm_shader *sh = compile_src(
+        "surface t() { matrix m = matrix \"NDC\" 1;\n"
+        "  point a = transform(m, P), b = transform(\"NDC\", P);\n"
+        "  Ci = color(comp(m, 2, 3), xcomp(a) - xcomp(b), zcomp(a)); }");
+    float ci[3 * NPTS];
+    assert_int_equal(run_grid_host(sh, 0, ci, 1), 0);
+    for (int k = 0; k < NPTS; k++) {
+        assert_float_equal(ci[k], 1.0f, 0);
+        assert_float_equal(ci[NPTS + k], 0.0f, 1e-6);
+        assert_float_equal(ci[2 * NPTS + k], 1.0f, 1e-6);   /* z / z */
+    }
+    slvm_shader_destroy(sh);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -257,6 +295,7 @@ int main(void)
         cmocka_unit_test(test_pointclouds),
         cmocka_unit_test(test_random_values),
         cmocka_unit_test(test_random_deterministic),
+        cmocka_unit_test(test_matrix_cast_perspective),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -5,7 +5,7 @@
 
 Each DIR is one collection (a folder of real-world shaders kept outside the
 repository, e.g. /tmp/wild/rmr).  Every folder inside it that holds a .h
-file is passed as -I, after the shader's own folder (slc searches that one
+file (or a .sl another file includes) is passed as -I, after the shader's own folder (slc searches that one
 first anyway), so `#include "noises.h"` finds the collection's header
 whichever sub-folder it sits in.  A shader counts as compiled only when slc
 exits 0 *and* writes a non-empty .slo; exit 0 without a file, a crash, a
@@ -32,7 +32,7 @@ def include_dirs(root):
     """Folders under root holding a header, sorted so runs are repeatable."""
     dirs = set()
     for d, _, files in os.walk(root):
-        if any(f.endswith(".h") for f in files):
+        if any(f.endswith((".h", ".sl")) for f in files):
             dirs.add(d)
     return sorted(dirs)
 
@@ -84,9 +84,27 @@ def compile_one(slc, path, incs, defines, tmp):
     return path, cause_of(first.group("msg")), "%s: %s" % (first.group("where"), first.group("msg"))
 
 
+INCLUDE_RE = re.compile(r'^\s*#\s*include\s*[<"]([^">]+)[">]', re.M)
+
+
+def included_names(paths):
+    """Base names of the files some file of the collection #includes."""
+    names = set()
+    for p in paths:
+        try:
+            with open(p, encoding="latin-1") as f:
+                names.update(os.path.basename(n) for n in INCLUDE_RE.findall(f.read()))
+        except OSError:
+            pass
+    return names
+
+
 def run_collection(opts, root):
-    shaders = sorted(os.path.join(d, f) for d, _, files in os.walk(root)
-                     for f in files if f.endswith(".sl"))
+    every = sorted(os.path.join(d, f) for d, _, files in os.walk(root)
+                   for f in files if f.endswith((".sl", ".h")))
+    # a .sl that another file #includes is a header (RMR's rmannotes.sl), not a shader
+    headers = included_names(every)
+    shaders = [p for p in every if p.endswith(".sl") and os.path.basename(p) not in headers]
     incs = include_dirs(root) + list(opts.include)
     results = []
     with tempfile.TemporaryDirectory(prefix="wild-") as tmp, \
