@@ -7,6 +7,8 @@
   check.py reload  SLPREVIEW OUTDIR    Xvfb: hot reload of a broken, then a fixed save
   check.py rendrib SLPREVIEW RENDRIB OUTDIR OBJECT [-p ... | --scene F ...]
                                        the GL hider's image matches rendrib's of the same scene
+  check.py role    SLPREVIEW OUTDIR SHADER [-p ...]
+                                       a shader in its role changes the plain plastic sphere
   check.py scene   SLPREVIEW OUTDIR SCENE.rib
                                        --scene: the scene's camera and lights, not the rig's
   check.py framebuffer RENDRIB PLUGINDIR OUTDIR FB.rib
@@ -175,6 +177,24 @@ def rendrib(exe, rendrib_exe, outdir, obj, extra):
     return 0
 
 
+def role(exe, outdir, shader, extra):
+    """The shader in its role (volume: the object's atmosphere) must change the
+    plain plastic sphere's image: more than 2% mean difference over the sphere."""
+    name = os.path.splitext(os.path.basename(shader))[0]
+    a, b = os.path.join(outdir, f"role_{name}.ppm"), os.path.join(outdir, f"role_{name}_plain.ppm")
+    base = [exe, "--offscreen", "--size", "128", "128"]
+    for path, args in ((a, [shader] + extra), (b, [])):
+        rc, out, err = run(base + ["-o", path] + args)
+        if rc != 0:
+            return fail(f"slpreview exited {rc}: {err}")
+    ia, ib = read_ppm(a), read_ppm(b)
+    d = sum(abs(x - y) for x, y in zip(ia[2], ib[2])) / len(ia[2]) / 255.0
+    print(f"{name}: mean difference from the plain sphere {d:.4f}")
+    if d < 0.02:
+        return fail(f"the {name} shader did not change the image")
+    return 0
+
+
 def scene(exe, outdir, rib):
     """--scene: the point light on the left lights the left of the sphere; the
     scene's camera is not the orbit camera (the image differs from the rig's)."""
@@ -332,6 +352,8 @@ def main():
         return window(sys.argv[2], sys.argv[3])
     if what == "reload":
         return reload(sys.argv[2], sys.argv[3])
+    if what == "role":
+        return role(sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5:])
     if what == "scene":
         return scene(sys.argv[2], sys.argv[3], sys.argv[4])
     if what == "framebuffer":

@@ -34,6 +34,22 @@ if is_variable('slpreview_exe')
              slpreview_exe, '--offscreen', '-o', out, '--object', o, '--size', '256', '256'],
       suite: 'preview', timeout: 60, env: pv_env, depends: pv_shaders)
   endforeach
+  # More shaders, objects and views (each looked at): the checks show every
+  # object's (s, t); metal and matte are the standard library's.
+  shaded = {
+    'checks_plane': [files('checks.sl'), '--object', 'plane', '--orbit', '20', '30'],
+    'checks_cube': [files('checks.sl'), '--object', 'cube', '--orbit', '35', '25'],
+    'metal_torus': [files('../../shaders/metal.sl'), '--object', 'torus', '--orbit', '0', '35'],
+    'matte_sphere': [files('../../shaders/matte.sl'), '-p', 'Kd=0.8'],
+  }
+  foreach name, args : shaded
+    out = meson.current_build_dir() / 'shaded_' + name + '.png'
+    test('preview-golden-' + name, python3,
+      args: [golden_py, 'image', files('golden' / name + '.png'), out,
+             '--fail', '0.008', '--failpercent', '1', '--hardfail', '0.5', '--',
+             slpreview_exe] + args + ['--offscreen', '-o', out, '--size', '256', '256'],
+      suite: 'preview', timeout: 60, env: pv_env, depends: pv_shaders)
+  endforeach
 
   test('preview-param', python3,
     args: [check_py, 'param', slpreview_exe, meson.current_build_dir()],
@@ -99,6 +115,14 @@ if is_variable('slpreview_exe') and pv_vm
       should_fail: xfail.get(name, false),
       suite: 'preview', timeout: 60, env: pv_env, depends: pv_shaders)
   endforeach
+  # A volume shader as the sphere's Atmosphere: librender does not run
+  # atmospheres yet (NOTES-render.md), so the image is the plain sphere's and
+  # the check fails; should_fail turns into an unexpected pass once it does.
+  test('preview-role-volume-fog', python3,
+    args: [check_py, 'role', slpreview_exe, meson.current_build_dir(),
+           files('../../shaders/fog.sl'), '-p', 'distance=2'],
+    should_fail: true,
+    suite: 'preview', timeout: 60, env: pv_env, depends: pv_shaders)
 endif
 
 # One shading path: the GL hider's image against rendrib's (librender's
