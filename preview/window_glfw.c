@@ -59,6 +59,7 @@ typedef struct win {
     worker wk;
     int pending;      /* a request is queued or rendering */
     int dirty;        /* frames to draw: an event came or a re-shade arrived */
+    int panel_held;   /* a panel slider was held at the last panel frame */
     GLFWwindow *w;
     pv_gl *gl;
     int need_shade;   /* 0 none, 1 coarse, 2 full */
@@ -561,9 +562,16 @@ int pv_window_run(pv_app *app, const char *script)
             app->cam.height = fh;
             W.need_shade = 2;
         }
-        /* scripts step on idle frames; otherwise draw only what changed */
-        refine = W.coarse_shown && !W.pending;
-        if (!(W.dirty > 0 || W.need_shade || refine || (W.script && !W.pending)))
+        /* A value change shows when its re-shade arrives: queue it now and draw
+           nothing meanwhile (a software GL's draw would slow the re-shade);
+           scripts step on idle frames; otherwise draw only what changed. */
+        int held0 = W.panel_held || W.button >= 0 || W.hold;
+        if (W.dirty <= 0 && (W.need_shade || (W.coarse_shown && !held0 && !W.pending))) {
+            reshade(&W, W.need_shade ? W.need_shade == 2 && !held0 : 1);
+            W.need_shade = 0;
+            continue;
+        }
+        if (!(W.dirty > 0 || (W.script && !W.pending && !(W.coarse_shown && !held0))))
             continue;
         if (W.dirty > 0)
             W.dirty--;
@@ -586,6 +594,7 @@ int pv_window_run(pv_app *app, const char *script)
         if (st.changed || st.reset)
             W.need_shade = st.dragging ? 1 : 2;
         int held = st.dragging || W.button >= 0 || W.hold;
+        W.panel_held = st.dragging;
 #else
         int held = W.button >= 0 || W.hold;
         char title[256];
