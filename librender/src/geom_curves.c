@@ -1,6 +1,1069 @@
-/* geom_curves.c — Points Curves Blobby as pieces for the pipeline (geom.h). */
+/* geom_curves.c — Points and Curves as camera-facing pieces, Blobby as triangles projected
+ * onto its implicit surface, for the pipeline (geom.h).
+ *
+ * Both evaluate in camera space (RENDER_PATCH_CAMERA): the control points are moved to
+ * camera space once at the request (an affine map keeps a cubic the same cubic), and the
+ * width is laid out across the view direction there.  A point is a disc facing the eye,
+ * (u, v) = (radius, angle); a curve segment is a ribbon, u across it and v along it, whose
+ * width runs across the view (or across "N" for oriented ribbons).  Either faces the
+ * camera: dPdu x dPdv points back at the eye.  Widths are object-space lengths scaled by
+ * the cube root of the object-to-camera determinant.  Bounds are camera-space boxes, like
+ * eval (pipeline.c reads a camera piece's bound so).  Blobby: see its section.
+ */
 #include "geom.h"
+#include "geom_poly.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef GEOM_POLY_LIVE
+
+/* ------------------------------------------------------------------ shared */
+
+typedef struct view {
+  double m[4][4];   /* object -> camera (key 0 of the transform) */
+  double inv[4][4]; /* its affine inverse (normals by the inverse transpose) */
+  double wscale;    /* object width -> camera width */
+  int persp;
+} view;
+
+/* The inverse of an affine row-vector matrix (its last column taken as 0 0 0 1) by
+   cofactors; the determinant of its 3 x 3 part, 0 when singular (out untouched). */
+static double affine_invert(const double a[4][4], double out[4][4])
+{
+  double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+               a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+               a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+  if (!(fabs(det) > 1e-30) || !isfinite(det)) return 0;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      /* cofactor (j, i) over det */
+      int r0 = (j + 1) % 3, r1 = (j + 2) % 3, c0 = (i + 1) % 3, c1 = (i + 2) % 3;
+      out[i][j] = (a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0]) / det;
+    }
+  for (int j = 0; j < 3; j++) /* the translation, taken back */
+    out[3][j] = -(a[3][0] * out[0][j] + a[3][1] * out[1][j] + a[3][2] * out[2][j]);
+  for (int i = 0; i < 3; i++) out[i][3] = 0;
+  out[3][3] = 1;
+  return det;
+}
+
+static int view_init(view *w, const render_geom *g, const render_build *b)
+{
+  const render_camera *cam = render_build_camera(b);
+  memcpy(w->m, g->obj_to_cam[0], sizeof w->m);
+  w->persp = !cam || cam->projection == RENDER_PROJ_PERSPECTIVE;
+  double det = affine_invert((const double(*)[4])w->m, w->inv);
+  if (det == 0) return -1;
+  w->wscale = cbrt(fabs(det));
+  return 0;
+}
+
+/* Camera-space copies Pc[0..nc) of the n object-space points of keys P[0..*nkeys) (which
+   are freed).  The pipeline applies no transform to camera pieces, so a moving transform
+   becomes keys of their own: nc = 2 when only the transform moves, else *nkeys, each key
+   at the transform key nearest its place. */
+static int camera_points(render_geom *g, float **P, int *nkeys, int n, float **Pc)
+{
+  int nk = *nkeys, nc = nk, rc = 0;
+  if (nk == 1 && g->nxkeys > 1) {
+    nc = 2;
+    g->npkeys = 2;
+    g->ptimes[0] = g->xtimes[0], g->ptimes[1] = g->xtimes[g->nxkeys - 1];
+  }
+  for (int k = 0; k < nc && !rc; k++) {
+    Pc[k] = malloc(sizeof(float) * 3 * (size_t)(n ? n : 1));
+    if (!Pc[k]) {
+      rc = RENDER_ENOMEM;
+      break;
+    }
+    int x = nc > 1 ? (k * (g->nxkeys - 1) + (nc - 1) / 2) / (nc - 1) : 0;
+    const float *src = P[k < nk ? k : 0];
+    for (int i = 0; i < n; i++) {
+      double q[3] = {src[3 * i], src[3 * i + 1], src[3 * i + 2]}, r[3];
+      render_mat_xform(g->obj_to_cam[x], q, r);
+      for (int j = 0; j < 3; j++) Pc[k][3 * i + j] = (float)r[j];
+    }
+  }
+  for (int k = 0; k < nk; k++) free(P[k]), P[k] = NULL; /* only camera space is read now */
+  *nkeys = nc;
+  return rc;
+}
+
+/* n' = n A^-T for row vectors p' = p A: the normal rule. */
+static void normal_to_camera(const view *w, const float *n, float *out)
+{
+  for (int k = 0; k < 3; k++)
+    out[k] = (float)(n[0] * w->inv[k][0] + n[1] * w->inv[k][1] + n[2] * w->inv[k][2]);
+}
+
+static void cross(const float *a, const float *b, float *out)
+{
+  float x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2],
+        z = a[0] * b[1] - a[1] * b[0];
+  out[0] = x, out[1] = y, out[2] = z;
+}
+
+static int normalize(float *v)
+{
+  float l = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (!(l > 0) || !isfinite(l)) return 0;
+  v[0] /= l, v[1] /= l, v[2] /= l;
+  return 1;
+}
+
+/* The direction from the eye through camera-space point c. */
+static void view_dir(int persp, const float *c, float *d)
+{
+  d[0] = persp ? c[0] : 0, d[1] = persp ? c[1] : 0, d[2] = persp ? c[2] : 1;
+  if (!normalize(d)) d[0] = 0, d[1] = 0, d[2] = 1;
+}
+
+/* The widths: "width" (varying, or vertex), else "constantwidth", else 1. */
+typedef struct widths {
+  const float *w; /* per item of class cls, or NULL */
+  ri_class cls;
+  float constant;
+} widths;
+
+static void widths_init(widths *ws, const render_geom *g)
+{
+  ws->w = NULL;
+  ws->cls = GOBO_CLASS_VARYING;
+  ws->constant = 1;
+  int i = render_geom_find_pv(g, "width");
+  if (i >= 0 && (g->pv[i].cls == GOBO_CLASS_VARYING || g->pv[i].cls == GOBO_CLASS_VERTEX) &&
+      g->pv[i].ncomp == 1)
+    ws->w = g->pv[i].data, ws->cls = g->pv[i].cls;
+  else if (i >= 0 && g->pv[i].cls == GOBO_CLASS_CONSTANT) ws->constant = g->pv[i].data[0];
+  int c = render_geom_find_pv(g, "constantwidth");
+  if (!ws->w && c >= 0 && g->pv[c].ncomp >= 1) ws->constant = g->pv[c].data[0];
+}
+
+static float width_of(const widths *ws, int i) { return ws->w ? ws->w[i] : ws->constant; }
+
+static int nkeys_of(const ri_call *c)
+{
+  return c->nkeys > 1 ? (c->nkeys < RENDER_MAX_KEYS ? c->nkeys : RENDER_MAX_KEYS) : 1;
+}
+
+static void bound_add(float b[6], const float *p, float r)
+{
+  for (int k = 0; k < 3; k++) {
+    if (p[k] - r < b[2 * k]) b[2 * k] = p[k] - r;
+    if (p[k] + r > b[2 * k + 1]) b[2 * k + 1] = p[k] + r;
+  }
+}
+
+static void bound_empty(float b[6])
+{
+  for (int k = 0; k < 3; k++) b[2 * k] = INFINITY, b[2 * k + 1] = -INFINITY;
+}
+
+/* ------------------------------------------------------------------ Points */
+
+typedef struct points_data {
+  int n, nkeys;
+  float *P[RENDER_MAX_KEYS];  /* object space, until Pc is made */
+  float *Pc[RENDER_MAX_KEYS]; /* camera space (eval) */
+  float *r;                   /* camera-space radius per point */
+  float *N;                   /* camera-space "N" per point (oriented discs), or NULL */
+  int persp;
+} points_data;
+
+static void points_free(void *data)
+{
+  points_data *d = data;
+  if (!d) return;
+  for (int k = 0; k < d->nkeys; k++) free(d->P[k]), free(d->Pc[k]);
+  free(d->r);
+  free(d->N);
+  free(d);
+}
+
+static void points_eval(const render_patch *p, int key, int n, const float *u, const float *v,
+                        float *P)
+{
+  const points_data *d = p->geom->data;
+  const float *c = d->Pc[key < d->nkeys ? key : d->nkeys - 1] + 3 * p->index;
+  float r = d->r[p->index], D[3], X[3], Y[3];
+  const float *N = d->N ? d->N + 3 * p->index : NULL;
+  if (N) D[0] = -N[0], D[1] = -N[1], D[2] = -N[2]; /* its normal -D is then N */
+  if (!N || !normalize(D)) view_dir(d->persp, c, D);
+  float up[3] = {0, 1, 0};
+  if (fabsf(D[1]) > 0.9f) up[0] = 1, up[1] = 0;
+  cross(up, D, X);
+  normalize(X);
+  cross(D, X, Y);
+  for (int i = 0; i < n; i++) {
+    /* the square [-1,1]^2 onto the disc, smoothly, its edges onto the circle: a coarse
+       grid still covers most of the disc (a polar (radius, angle) grid of 2 angles would
+       cover nothing); Y first: dPdu x dPdv = -D, towards the eye */
+    float a = 2 * u[i] - 1, c2 = 2 * v[i] - 1;
+    float x = a * sqrtf(fmaxf(0, 1 - c2 * c2 / 2)), y = c2 * sqrtf(fmaxf(0, 1 - a * a / 2));
+    for (int k = 0; k < 3; k++) P[3 * i + k] = c[k] + r * (x * Y[k] + y * X[k]);
+  }
+}
+
+static int points_bound(const render_patch *p, float u0, float u1, float v0, float v1,
+                        float b[6])
+{
+  (void)u0, (void)u1, (void)v0, (void)v1;
+  const points_data *d = p->geom->data;
+  bound_empty(b);
+  for (int k = 0; k < d->nkeys; k++) bound_add(b, d->Pc[k] + 3 * p->index, d->r[p->index]);
+  return 0;
+}
+
+static const render_patch_class points_class = {
+  .name = "points", .flags = RENDER_PATCH_CAMERA, .eval = points_eval,
+  .eval_vertex = NULL, .bound = points_bound, .expand = NULL,
+};
+
+static int build_points(render_build *b, const ri_call *c)
+{
+  points_data *d = calloc(1, sizeof *d);
+  if (!d) return RENDER_ENOMEM;
+  d->nkeys = nkeys_of(c);
+  for (int k = 0; k < d->nkeys; k++) {
+    int n = 0;
+    d->P[k] = render_build_points(b, c, k, 0, 0, &n, NULL);
+    if (!d->P[k] || (k && n != d->n)) {
+      if (d->P[k]) render_build_msg(b, RENDER_ERROR, "motion key %d has %d points, not %d",
+                                    k, n, d->n);
+      d->nkeys = k + (d->P[k] != NULL);
+      points_free(d);
+      return RENDER_EBADARG;
+    }
+    d->n = n;
+  }
+  render_geom *g = render_geom_new(b, c, d, points_free);
+  if (!g) {
+    points_free(d);
+    return RENDER_ENOMEM;
+  }
+  view w;
+  if (view_init(&w, g, b)) {
+    render_build_msg(b, RENDER_WARNING, "singular transformation: not drawn");
+    render_geom_unref(g);
+    return 0;
+  }
+  d->persp = w.persp;
+  d->r = malloc(sizeof *d->r * (size_t)(d->n ? d->n : 1));
+  if (!d->r || camera_points(g, d->P, &d->nkeys, d->n, d->Pc)) {
+    render_geom_unref(g);
+    return RENDER_ENOMEM;
+  }
+  int ni = render_geom_find_pv(g, "N"); /* discs square to N instead of the eye ray */
+  if (ni >= 0 && g->pv[ni].ncomp == 3 && g->pv[ni].nitems == d->n &&
+      (g->pv[ni].cls == GOBO_CLASS_VARYING || g->pv[ni].cls == GOBO_CLASS_VERTEX) &&
+      (d->N = malloc(sizeof *d->N * 3 * (size_t)(d->n ? d->n : 1))) != NULL)
+    for (int i = 0; i < d->n; i++) normal_to_camera(&w, g->pv[ni].data + 3 * i, d->N + 3 * i);
+  widths ws;
+  widths_init(&ws, g); /* a point's varying and vertex items are the same */
+  int rc = 0, dropped = 0;
+  for (int i = 0; i < d->n && !rc; i++) {
+    float wi = width_of(&ws, i);
+    d->r[i] = (float)(0.5 * wi * w.wscale);
+    int ok = wi > 0 && isfinite(d->r[i]);
+    for (int k = 0; k < d->nkeys; k++)
+      for (int j = 0; j < 3; j++) ok &= isfinite(d->Pc[k][3 * i + j]) != 0;
+    if (!ok) {
+      dropped++;
+      continue;
+    }
+    render_patch p = render_poly_piece(&points_class, g, i, i);
+    p.face = 0; /* Points: one uniform item */
+    rc = render_submit(b, &p);
+  }
+  if (dropped)
+    render_build_msg(b, RENDER_WARNING,
+                     "%d point(s) with a width <= 0 or NaN/infinite positions dropped",
+                     dropped);
+  render_geom_unref(g);
+  return rc;
+}
+
+/* ------------------------------------------------------------------ Curves */
+
+typedef struct curves_data {
+  int cubic, periodic, step, ncurves, nkeys;
+  double basis[4][4];           /* [t^3 t^2 t 1] basis [P0 P1 P2 P3]^T (cubic) */
+  int *nverts, *vbase, *ybase;  /* per curve: vertices, first vertex, first varying item */
+  int *nsegs;
+  float *P[RENDER_MAX_KEYS];    /* object space, until Pc is made */
+  float *Pc[RENDER_MAX_KEYS];   /* camera space */
+  float *w;                     /* camera-space width per varying item (or NULL) */
+  float *wv;                    /* camera-space width per vertex (or NULL) */
+  float cw;                     /* camera-space constant width */
+  float *N;                     /* camera-space N per item of class ncls, or NULL */
+  ri_class ncls;
+  int persp;
+} curves_data;
+
+static void curves_free(void *data)
+{
+  curves_data *d = data;
+  if (!d) return;
+  for (int k = 0; k < d->nkeys; k++) free(d->P[k]), free(d->Pc[k]);
+  free(d->nverts), free(d->vbase), free(d->ybase), free(d->nsegs);
+  free(d->w), free(d->wv), free(d->N);
+  free(d);
+}
+
+/* The vertex numbers of segment s of curve c: 2 (linear) or 4 (cubic). */
+static void seg_vertices(const curves_data *d, int c, int s, int *idx)
+{
+  int n = d->nverts[c], m = d->cubic ? 4 : 2, first = d->cubic ? s * d->step : s;
+  for (int k = 0; k < m; k++) idx[k] = d->vbase[c] + (first + k) % n;
+}
+
+/* The power coefficients of segment (idx) of the cubic: coef[j] multiplies t^(3-j). */
+static void power_coefs(const curves_data *d, const float *P, const int *idx, int ncomp,
+                        double coef[4][3])
+{
+  for (int j = 0; j < 4; j++)
+    for (int k = 0; k < ncomp; k++) {
+      double s = 0;
+      for (int i = 0; i < 4; i++) s += d->basis[j][i] * P[ncomp * idx[i] + k];
+      coef[j][k] = s;
+    }
+}
+
+/* Position and tangent of a segment at t (camera or object space points P). */
+static void seg_eval(const curves_data *d, const float *P, const int *idx, float t, float *C,
+                     float *T)
+{
+  if (!d->cubic) {
+    const float *a = P + 3 * idx[0], *b = P + 3 * idx[1];
+    for (int k = 0; k < 3; k++) C[k] = a[k] + t * (b[k] - a[k]), T[k] = b[k] - a[k];
+    return;
+  }
+  double co[4][3];
+  power_coefs(d, P, idx, 3, co);
+  for (int k = 0; k < 3; k++) {
+    C[k] = (float)(((co[0][k] * t + co[1][k]) * t + co[2][k]) * t + co[3][k]);
+    T[k] = (float)((3 * co[0][k] * t + 2 * co[1][k]) * t + co[2][k]);
+  }
+}
+
+/* The width at t of segment (idx) of piece p: vertex widths by the curve's own basis,
+   varying ones lerped between the segment's ends. */
+static float seg_width(const curves_data *d, const render_patch *p, const int *idx, float t)
+{
+  if (d->wv && !d->cubic) return d->wv[idx[0]] + t * (d->wv[idx[1]] - d->wv[idx[0]]);
+  if (d->wv) {
+    double co[4][3];
+    power_coefs(d, d->wv, idx, 1, co);
+    return (float)(((co[0][0] * t + co[1][0]) * t + co[2][0]) * t + co[3][0]);
+  }
+  float w0 = d->w ? d->w[p->varying[0]] : d->cw, w1 = d->w ? d->w[p->varying[2]] : d->cw;
+  return w0 + t * (w1 - w0);
+}
+
+/* The Bezier points of the cubic a3 t^3 + a2 t^2 + a1 t + a0 over [v0, v1]: their hull
+   holds the curve there, whatever basis the coefficients came from. */
+static void power_to_bezier(double a3, double a2, double a1, double a0, double v0, double v1,
+                            double bz[4])
+{
+  /* C(v0 + h s) = A + B s + C2 s^2 + D s^3 */
+  double h = v1 - v0;
+  double A = ((a3 * v0 + a2) * v0 + a1) * v0 + a0;
+  double B = h * ((3 * a3 * v0 + 2 * a2) * v0 + a1);
+  double C2 = h * h * (3 * a3 * v0 + a2);
+  double D = h * h * h * a3;
+  bz[0] = A, bz[1] = A + B / 3, bz[2] = A + 2 * B / 3 + C2 / 3, bz[3] = A + B + C2 + D;
+}
+
+static void curves_eval(const render_patch *p, int key, int n, const float *u, const float *v,
+                        float *P)
+{
+  const curves_data *d = p->geom->data;
+  const float *Pc = d->Pc[key < d->nkeys ? key : d->nkeys - 1];
+  int idx[4];
+  int c = p->index, s = p->varying[0] - d->ybase[c]; /* segment s of curve c */
+  seg_vertices(d, c, s, idx);
+  for (int i = 0; i < n; i++) {
+    float C[3], T[3], S[3], D[3];
+    seg_eval(d, Pc, idx, v[i], C, T);
+    if (!normalize(T)) { /* coincident control points: the chord */
+      const float *a = Pc + 3 * idx[0], *b = Pc + 3 * idx[d->cubic ? 3 : 1];
+      for (int k = 0; k < 3; k++) T[k] = b[k] - a[k];
+      if (!normalize(T)) T[0] = 1, T[1] = 0, T[2] = 0;
+    }
+    int oriented = 0;
+    if (d->N) { /* ribbon across N: the surface's normal is N */
+      float Nv[3];
+      const float *n0, *n1;
+      if (d->ncls == GOBO_CLASS_VERTEX && !d->cubic) n0 = d->N + 3 * idx[0], n1 = d->N + 3 * idx[1];
+      else if (d->ncls == GOBO_CLASS_VERTEX) n0 = d->N + 3 * idx[1], n1 = d->N + 3 * idx[2];
+      else n0 = d->N + 3 * p->varying[0], n1 = d->N + 3 * p->varying[2];
+      for (int k = 0; k < 3; k++) Nv[k] = n0[k] + v[i] * (n1[k] - n0[k]);
+      cross(T, Nv, S);
+      oriented = normalize(S);
+    }
+    if (!oriented) { /* across the view: dPdu x dPdv = -D, towards the eye */
+      view_dir(d->persp, C, D);
+      cross(D, T, S);
+      if (!normalize(S)) { /* along the view ray: any side */
+        float up[3] = {0, 1, 0};
+        cross(up, T, S);
+        if (!normalize(S)) S[0] = 1, S[1] = 0, S[2] = 0;
+      }
+    }
+    float w = seg_width(d, p, idx, v[i]) * (u[i] - 0.5f);
+    for (int k = 0; k < 3; k++) P[3 * i + k] = C[k] + w * S[k];
+  }
+}
+
+/* Vertex-class variables of cubic curves: the same basis as P along v. */
+static void curves_eval_vertex(const render_patch *p, int var, int n, const float *u,
+                               const float *v, float *out)
+{
+  (void)u;
+  const curves_data *d = p->geom->data;
+  const render_pv *pv = &p->geom->pv[var];
+  int idx[4], c = p->index, s = p->varying[0] - d->ybase[c];
+  seg_vertices(d, c, s, idx);
+  for (int i = 0; i < n; i++) {
+    double t = v[i], w[4];
+    for (int j = 0; j < 4; j++) w[j] = 0;
+    double tp[4] = {t * t * t, t * t, t, 1};
+    for (int j = 0; j < 4; j++)
+      for (int r = 0; r < 4; r++) w[j] += tp[r] * d->basis[r][j];
+    for (int k = 0; k < pv->ncomp; k++) {
+      double sum = 0;
+      for (int j = 0; j < 4; j++) sum += w[j] * pv->data[pv->ncomp * idx[j] + k];
+      out[pv->ncomp * i + k] = (float)sum;
+    }
+  }
+}
+
+/* Hull of the segment's Bezier points over [v0, v1] (any basis: its power form is
+   re-parameterised and turned into Bezier points), padded by half the widest width; in
+   camera space, like eval (the pipeline reads camera pieces' bounds so). */
+static int curves_bound(const render_patch *p, float u0, float u1, float v0, float v1,
+                        float b[6])
+{
+  (void)u0, (void)u1;
+  const curves_data *d = p->geom->data;
+  int idx[4], c = p->index, s = p->varying[0] - d->ybase[c];
+  seg_vertices(d, c, s, idx);
+  float r;
+  if (d->wv && d->cubic) { /* the widest of the width's own Bezier points */
+    double co[4][3], bz[4];
+    power_coefs(d, d->wv, idx, 1, co);
+    power_to_bezier(co[0][0], co[1][0], co[2][0], co[3][0], v0, v1, bz);
+    r = 0;
+    for (int j = 0; j < 4; j++) r = fmaxf(r, (float)fabs(bz[j]) / 2);
+  } else {
+    float w0 = fabsf(seg_width(d, p, idx, v0)), w1 = fabsf(seg_width(d, p, idx, v1));
+    r = 0.5f * (w0 > w1 ? w0 : w1); /* linear in t */
+  }
+  bound_empty(b);
+  for (int key = 0; key < d->nkeys; key++) {
+    const float *P = d->Pc[key];
+    if (!d->cubic) {
+      for (int e = 0; e < 2; e++) {
+        float t = e ? v1 : v0, q[3];
+        for (int k = 0; k < 3; k++) q[k] = P[3 * idx[0] + k] + t * (P[3 * idx[1] + k] - P[3 * idx[0] + k]);
+        bound_add(b, q, r);
+      }
+      continue;
+    }
+    double co[4][3];
+    power_coefs(d, P, idx, 3, co);
+    for (int k = 0; k < 3; k++) {
+      double bz[4];
+      power_to_bezier(co[0][k], co[1][k], co[2][k], co[3][k], v0, v1, bz);
+      for (int j = 0; j < 4; j++) {
+        if (bz[j] - r < b[2 * k]) b[2 * k] = (float)(bz[j] - r);
+        if (bz[j] + r > b[2 * k + 1]) b[2 * k + 1] = (float)(bz[j] + r);
+      }
+    }
+  }
+  return 0;
+}
+
+static const render_patch_class curves_class = {
+  .name = "curves", .flags = RENDER_PATCH_CAMERA, .eval = curves_eval,
+  .eval_vertex = curves_eval_vertex, .bound = curves_bound, .expand = NULL,
+};
+
+static const render_patch_class linear_curves_class = {
+  .name = "curves", .flags = RENDER_PATCH_CAMERA, .eval = curves_eval,
+  .eval_vertex = NULL, .bound = curves_bound, .expand = NULL,
+};
+
+static int build_curves(render_build *b, const ri_call *c)
+{
+  const char *type = c->args[0].s ? c->args[0].s : "", *wrap = c->args[2].s ? c->args[2].s : "";
+  curves_data *d = calloc(1, sizeof *d);
+  if (!d) return RENDER_ENOMEM;
+  d->cubic = !strcmp(type, "cubic");
+  d->periodic = !strcmp(wrap, "periodic");
+  if ((!d->cubic && strcmp(type, "linear")) || (!d->periodic && strcmp(wrap, "nonperiodic"))) {
+    render_build_msg(b, RENDER_ERROR, "unknown type \"%s\" or wrap \"%s\"", type, wrap);
+    free(d);
+    return RENDER_EBADARG;
+  }
+  d->ncurves = c->args[1].n;
+  d->nkeys = nkeys_of(c);
+  d->step = 1;
+  int rc = 0;
+  for (int k = 0; k < d->nkeys && !rc; k++) {
+    int n = 0;
+    d->P[k] = render_build_points(b, c, k, 0, 0, &n, NULL);
+    if (!d->P[k]) rc = RENDER_EBADARG;
+    else if (k && n != d->vbase[0]) rc = RENDER_EBADARG;
+    if (!k && d->P[k]) {
+      d->vbase = malloc(sizeof *d->vbase * (size_t)(d->ncurves + 1));
+      if (!d->vbase) rc = RENDER_ENOMEM;
+      else d->vbase[0] = n; /* the point count until the bases are laid out */
+    }
+  }
+  if (rc) {
+    curves_free(d);
+    return rc;
+  }
+  int npts = d->vbase[0];
+  d->nverts = malloc(sizeof *d->nverts * (size_t)(d->ncurves + 1));
+  d->ybase = malloc(sizeof *d->ybase * (size_t)(d->ncurves + 1));
+  d->nsegs = malloc(sizeof *d->nsegs * (size_t)(d->ncurves + 1));
+  if (!d->nverts || !d->ybase || !d->nsegs) {
+    curves_free(d);
+    return RENDER_ENOMEM;
+  }
+  render_geom *g = render_geom_new(b, c, d, curves_free);
+  if (!g) {
+    curves_free(d);
+    return RENDER_ENOMEM;
+  }
+  if (d->cubic) {
+    int step = 3;
+    const RtFloat *m = ri_state_basis(g->state, 1, &step);
+    for (int i = 0; i < 16; i++) d->basis[i / 4][i % 4] = m ? m[i] : 0;
+    d->step = step > 0 ? step : 3;
+  }
+  /* the layout, checked: the front end counted the same way (ri-api §4) */
+  long vert = 0, vary = 0;
+  for (int i = 0; i < d->ncurves && !rc; i++) {
+    int n = c->args[1].iv[i], segs;
+    if (!d->cubic) segs = d->periodic ? n : n - 1;
+    else segs = d->periodic ? n / d->step : (n - 4) / d->step + 1;
+    int ok = d->cubic ? (d->periodic ? n >= d->step && n % d->step == 0
+                                     : n >= 4 && (n - 4) % d->step == 0)
+                      : n >= 2;
+    if (!ok) {
+      render_build_msg(b, RENDER_ERROR, "curve %d has %d vertices, which make no %s %s "
+                       "curve (vstep %d)", i, n, wrap, type, d->step);
+      rc = RENDER_EBADARG;
+      break;
+    }
+    d->nverts[i] = n, d->vbase[i] = (int)vert, d->ybase[i] = (int)vary, d->nsegs[i] = segs;
+    vert += n;
+    vary += d->periodic ? segs : segs + 1;
+  }
+  if (!rc && vert != npts) {
+    render_build_msg(b, RENDER_ERROR, "the curves need %ld points, \"P\" has %d", vert,
+                     npts);
+    rc = RENDER_EBADARG;
+  }
+  view w;
+  if (!rc && view_init(&w, g, b)) {
+    render_build_msg(b, RENDER_WARNING, "singular transformation: not drawn");
+    render_geom_unref(g);
+    return 0;
+  }
+  if (rc) {
+    render_geom_unref(g);
+    return rc;
+  }
+  d->persp = w.persp;
+  if (camera_points(g, d->P, &d->nkeys, npts, d->Pc)) {
+    render_geom_unref(g);
+    return RENDER_ENOMEM;
+  }
+  widths ws;
+  widths_init(&ws, g);
+  d->cw = (float)(ws.constant * w.wscale);
+  if (ws.w) {
+    long n = ws.cls == GOBO_CLASS_VERTEX ? npts : vary;
+    float *cw = malloc(sizeof *cw * (size_t)(n ? n : 1));
+    if (!cw) {
+      render_geom_unref(g);
+      return RENDER_ENOMEM;
+    }
+    for (long i = 0; i < n; i++) cw[i] = (float)(ws.w[i] * w.wscale);
+    if (ws.cls == GOBO_CLASS_VERTEX) d->wv = cw;
+    else d->w = cw;
+  }
+  int ni = render_geom_find_pv(g, "N");
+  if (ni >= 0 && g->pv[ni].ncomp == 3 &&
+      (g->pv[ni].cls == GOBO_CLASS_VARYING || g->pv[ni].cls == GOBO_CLASS_VERTEX)) {
+    const render_pv *pv = &g->pv[ni];
+    d->ncls = pv->cls;
+    d->N = malloc(sizeof *d->N * 3 * (size_t)(pv->nitems ? pv->nitems : 1));
+    if (d->N)
+      for (int i = 0; i < pv->nitems; i++) normal_to_camera(&w, pv->data + 3 * i, d->N + 3 * i);
+  }
+  for (int i = 0; i < d->ncurves && !rc; i++)
+    for (int s = 0; s < d->nsegs[i] && !rc; s++) {
+      render_patch p = render_poly_piece(d->cubic ? &curves_class : &linear_curves_class, g,
+                                         i, i);
+      p.gv[0] = (float)s / d->nsegs[i], p.gv[1] = (float)(s + 1) / d->nsegs[i];
+      int y0 = d->ybase[i] + s, y1 = d->ybase[i] + (d->periodic ? (s + 1) % d->nsegs[i] : s + 1);
+      int idx[4];
+      seg_vertices(d, i, s, idx);
+      p.varying[0] = p.varying[1] = p.facevarying[0] = p.facevarying[1] = y0;
+      p.varying[2] = p.varying[3] = p.facevarying[2] = p.facevarying[3] = y1;
+      /* linear: the bilinear default over the segment's ends; cubic: eval_vertex */
+      p.vertex[0] = p.vertex[1] = idx[d->cubic ? 1 : 0];
+      p.vertex[2] = p.vertex[3] = idx[d->cubic ? 2 : 1];
+      rc = render_submit(b, &p);
+    }
+  render_geom_unref(g);
+  return rc;
+}
+
+/* ------------------------------------------------------------------ Blobby
+ *
+ * The field is the code's last result (or the sum of the leaves when there is no
+ * operator); the surface is where it equals 0.5.  A leaf's field is (1 - r^2)^3 inside its
+ * unit ball (ellipsoid: r = |p M^-1|; segment: the distance to the segment over the radius,
+ * in M's space), so a lone blob's surface is at r = 0.454.  The bound is cut into a grid
+ * (about 12 pixels a cell, 8 to 64 cells along its longest side), each cell into 6
+ * tetrahedra (Kuhn: neighbours split their faces alike, so no cracks), each tetrahedron
+ * gives 0 to 2 triangles; a triangle is a piece whose eval projects its bilinear points onto
+ * the surface (Newton steps along the gradient, at most a cell in all), so dicing finds the
+ * smooth surface and its true normals.  Varying items: the leaf whose field is strongest at
+ * the triangle's centre.  Not done: repelling planes (1003: a warning, field 0).
+ */
+
+enum { BLOB_CONST = 1000, BLOB_ELLIPSOID = 1001, BLOB_SEGMENT = 1002, BLOB_PLANE = 1003 };
+enum { BLOB_ADD, BLOB_MUL, BLOB_MAX, BLOB_MIN, BLOB_SUB, BLOB_DIV, BLOB_NEG, BLOB_ID };
+
+typedef struct blob_inst {
+  int op;            /* BLOB_* */
+  int leaf;          /* leaf number, or -1 for operators */
+  int nargs, args;   /* operators: operand instruction numbers at code[args..] */
+  double inv[4][4];  /* leaves: object -> unit space (M affine: its last column ignored) */
+  double a[3], b[3]; /* segments: ends in the leaf's space; radius^2 in r2 */
+  double r2, c;      /* r2: segment radius squared; c: constant value */
+  float box[6];      /* leaves: where the field is not 0 (object space) */
+} blob_inst;
+
+typedef struct blobby_data {
+  int ninst, nleaf, sum_leaves;
+  blob_inst *inst;
+  int *code;         /* operator operands */
+  float cell;        /* grid step (object space) */
+  int ntri;
+  float *tri;        /* 9 floats per triangle, object space */
+} blobby_data;
+
+static void blobby_free(void *data)
+{
+  blobby_data *d = data;
+  if (!d) return;
+  free(d->inst), free(d->code), free(d->tri);
+  free(d);
+}
+
+static double falloff(double r2) { return r2 >= 1 ? 0 : (1 - r2) * (1 - r2) * (1 - r2); }
+
+/* The field of each instruction at object-space p; returns the last (or the sum). */
+static double blob_field(const blobby_data *d, const double p[3], double *val, int *best)
+{
+  double sum = 0, top = -1;
+  for (int i = 0; i < d->ninst; i++) {
+    const blob_inst *in = &d->inst[i];
+    double v = 0;
+    if (in->op == BLOB_CONST) {
+      v = in->c;
+    } else if ((in->op == BLOB_ELLIPSOID || in->op == BLOB_SEGMENT) &&
+               (p[0] < in->box[0] || p[0] > in->box[1] || p[1] < in->box[2] ||
+                p[1] > in->box[3] || p[2] < in->box[4] || p[2] > in->box[5])) {
+      v = 0; /* outside the leaf's box: most leaves, for most points */
+    } else if (in->op == BLOB_ELLIPSOID || in->op == BLOB_SEGMENT) {
+      double q[3];
+      render_mat_xform(in->inv, p, q);
+      double r2;
+      if (in->op == BLOB_ELLIPSOID) {
+        r2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+      } else {
+        double ab[3], aq[3], t = 0, l2 = 0;
+        for (int k = 0; k < 3; k++) ab[k] = in->b[k] - in->a[k], aq[k] = q[k] - in->a[k];
+        for (int k = 0; k < 3; k++) t += ab[k] * aq[k], l2 += ab[k] * ab[k];
+        t = l2 > 0 ? t / l2 : 0;
+        t = t < 0 ? 0 : t > 1 ? 1 : t;
+        r2 = 0;
+        for (int k = 0; k < 3; k++) {
+          double e = aq[k] - t * ab[k];
+          r2 += e * e;
+        }
+        r2 /= in->r2;
+      }
+      v = falloff(r2);
+      if (best && v > top) top = v, *best = in->leaf;
+    } else if (in->op == BLOB_PLANE) {
+      v = 0;
+    } else {
+      const int *a = d->code + in->args;
+      switch (in->op) {
+      case BLOB_ADD: for (int k = 0; k < in->nargs; k++) v += val[a[k]]; break;
+      case BLOB_MUL: v = 1; for (int k = 0; k < in->nargs; k++) v *= val[a[k]]; break;
+      case BLOB_MAX: v = val[a[0]]; for (int k = 1; k < in->nargs; k++) v = fmax(v, val[a[k]]); break;
+      case BLOB_MIN: v = val[a[0]]; for (int k = 1; k < in->nargs; k++) v = fmin(v, val[a[k]]); break;
+      case BLOB_SUB: v = val[a[0]] - val[a[1]]; break;
+      case BLOB_DIV: v = val[a[1]] != 0 ? val[a[0]] / val[a[1]] : 0; break;
+      case BLOB_NEG: v = -val[a[0]]; break;
+      default: v = val[a[0]]; break;
+      }
+    }
+    val[i] = v;
+    if (in->leaf >= 0) sum += v;
+  }
+  return d->sum_leaves ? sum : (d->ninst ? val[d->ninst - 1] : 0);
+}
+
+#define BLOB_STACK 64 /* instructions evaluated without an allocation */
+
+static double field_at(const blobby_data *d, const double p[3], int *best)
+{
+  double small[BLOB_STACK], *val = d->ninst <= BLOB_STACK ? small : malloc(sizeof *val * (size_t)d->ninst);
+  if (!val) return 0;
+  double f = blob_field(d, p, val, best);
+  if (val != small) free(val);
+  return f;
+}
+
+/* p moved onto the 0.5 level along the gradient, by at most one cell diagonal in all. */
+static void blob_project(const blobby_data *d, double p[3])
+{
+  double h = d->cell * 1e-3, budget = d->cell * 1.7320508;
+  for (int it = 0; it < 4 && budget > 0; it++) {
+    double f = field_at(d, p, NULL) - 0.5, g[3], g2 = 0;
+    if (fabs(f) < 1e-6) return;
+    for (int k = 0; k < 3; k++) { /* forward differences: Newton needs no more */
+      double q[3] = {p[0], p[1], p[2]};
+      q[k] += h;
+      g[k] = (field_at(d, q, NULL) - 0.5 - f) / h;
+      g2 += g[k] * g[k];
+    }
+    if (!(g2 > 1e-20)) return;
+    double step[3], len = 0;
+    for (int k = 0; k < 3; k++) step[k] = -f * g[k] / g2, len += step[k] * step[k];
+    len = sqrt(len);
+    double sc = len > budget ? budget / len : 1;
+    for (int k = 0; k < 3; k++) p[k] += sc * step[k];
+    budget -= len * sc;
+  }
+}
+
+static void blobby_eval(const render_patch *p, int key, int n, const float *u, const float *v,
+                        float *P)
+{
+  (void)key;
+  const blobby_data *d = p->geom->data;
+  const float *t = d->tri + 9 * p->index;
+  for (int i = 0; i < n; i++) {
+    float q[3];
+    render_bilerp(3, t, t + 3, t + 6, t + 6, u[i], v[i], q);
+    double x[3] = {q[0], q[1], q[2]};
+    blob_project(d, x);
+    for (int k = 0; k < 3; k++) P[3 * i + k] = (float)x[k];
+  }
+}
+
+static int blobby_bound(const render_patch *p, float u0, float u1, float v0, float v1,
+                        float b[6])
+{
+  (void)u0, (void)u1, (void)v0, (void)v1;
+  const blobby_data *d = p->geom->data;
+  bound_empty(b);
+  for (int j = 0; j < 3; j++) bound_add(b, d->tri + 9 * p->index + 3 * j, d->cell * 1.7320508f);
+  return 0;
+}
+
+static const render_patch_class blobby_class = {
+  .name = "blobby", .flags = 0, .eval = blobby_eval, .eval_vertex = NULL,
+  .bound = blobby_bound, .expand = NULL,
+};
+
+/* Reads and checks the code: every index in range, operands earlier instructions. */
+static int blobby_compile(render_build *b, const ri_call *c, blobby_data *d, float box[6])
+{
+  const RtInt *code = c->args[1].iv;
+  const RtFloat *flt = c->args[2].fv;
+  int ncode = c->args[1].n, nflt = c->args[2].n, nleaf = c->args[0].i, planes = 0;
+  d->inst = calloc((size_t)ncode + 1, sizeof *d->inst);
+  d->code = calloc((size_t)ncode + 1, sizeof *d->code);
+  if (!d->inst || !d->code) return RENDER_ENOMEM;
+  int ncodes = 0, nops = 0;
+  bound_empty(box);
+  for (int at = 0; at < ncode;) {
+    int op = code[at++];
+    blob_inst *in = &d->inst[d->ninst];
+    in->op = op, in->leaf = -1;
+    if (op >= BLOB_CONST && op <= BLOB_PLANE) {
+      int need = op == BLOB_CONST ? 1 : op == BLOB_ELLIPSOID ? 16 : op == BLOB_SEGMENT ? 23 : 0;
+      int nidx = op == BLOB_PLANE ? 2 : 1;
+      if (at + nidx > ncode) goto truncated;
+      int fi = code[at + nidx - 1];
+      at += nidx;
+      if (op == BLOB_PLANE) {
+        planes++;
+      } else if (fi < 0 || fi + need > nflt) {
+        render_build_msg(b, RENDER_ERROR, "instruction %d reads floats %d..%d of %d",
+                         d->ninst, fi, fi + need - 1, nflt);
+        return RENDER_EBADARG;
+      }
+      if (op != BLOB_CONST) {
+        if (d->nleaf >= nleaf) {
+          render_build_msg(b, RENDER_ERROR, "more leaves in the code than nleaf %d",
+                           nleaf);
+          return RENDER_EBADARG;
+        }
+        in->leaf = d->nleaf++;
+      }
+      if (op == BLOB_CONST) in->c = flt[fi];
+      if (op == BLOB_ELLIPSOID || op == BLOB_SEGMENT) {
+        const RtFloat *m = flt + fi + (op == BLOB_SEGMENT ? 7 : 0);
+        double M[4][4];
+        for (int i = 0; i < 16; i++) M[i / 4][i % 4] = m[i];
+        if (affine_invert((const double(*)[4])M, in->inv) == 0) {
+          render_build_msg(b, RENDER_ERROR, "instruction %d has a singular matrix",
+                           d->ninst);
+          return RENDER_EBADARG;
+        }
+        double lo[3], hi[3];
+        if (op == BLOB_ELLIPSOID) {
+          for (int k = 0; k < 3; k++) lo[k] = -1, hi[k] = 1;
+        } else {
+          for (int k = 0; k < 3; k++) in->a[k] = flt[fi + k], in->b[k] = flt[fi + 3 + k];
+          double r = flt[fi + 6];
+          if (!(r > 0)) {
+            render_build_msg(b, RENDER_ERROR, "instruction %d: segment radius %g",
+                             d->ninst, r);
+            return RENDER_EBADARG;
+          }
+          in->r2 = r * r;
+          for (int k = 0; k < 3; k++)
+            lo[k] = fmin(in->a[k], in->b[k]) - r, hi[k] = fmax(in->a[k], in->b[k]) + r;
+        }
+        bound_empty(in->box);
+        for (int j = 0; j < 8; j++) { /* the leaf's box in object space */
+          double q[3] = {j & 1 ? hi[0] : lo[0], j & 2 ? hi[1] : lo[1], j & 4 ? hi[2] : lo[2]}, o[3];
+          render_mat_xform(M, q, o);
+          float of[3] = {(float)o[0], (float)o[1], (float)o[2]};
+          bound_add(in->box, of, 1e-5f * (float)(fabs(o[0]) + fabs(o[1]) + fabs(o[2]) + 1));
+        }
+        for (int k = 0; k < 6; k++)
+          box[k] = k % 2 ? fmaxf(box[k], in->box[k]) : fminf(box[k], in->box[k]);
+      }
+    } else if (op >= BLOB_ADD && op <= BLOB_ID) {
+      int n = 1;
+      if (op <= BLOB_MIN) {
+        if (at >= ncode) goto truncated;
+        n = code[at++];
+      } else if (op <= BLOB_DIV) {
+        n = 2;
+      }
+      if (n < 1 || at + n > ncode) goto truncated;
+      in->nargs = n, in->args = ncodes;
+      for (int k = 0; k < n; k++) {
+        int a = code[at++];
+        if (a < 0 || a >= d->ninst) {
+          render_build_msg(b, RENDER_ERROR, "instruction %d uses %d, not an earlier "
+                           "instruction", d->ninst, a);
+          return RENDER_EBADARG;
+        }
+        d->code[ncodes++] = a;
+      }
+      nops++;
+    } else {
+      render_build_msg(b, RENDER_ERROR, "unknown opcode %d at code[%d]", op, at - 1);
+      return RENDER_EBADARG;
+    }
+    d->ninst++;
+  }
+  d->sum_leaves = nops == 0;
+  if (planes)
+    render_build_msg(b, RENDER_WARNING, "%d repelling plane(s) ignored", planes);
+  return 0;
+truncated:
+  render_build_msg(b, RENDER_ERROR, "the code ends inside instruction %d", d->ninst);
+  return RENDER_EBADARG;
+}
+
+/* Kuhn's 6 tetrahedra of a cell: corners by bits x=1 y=2 z=4, along the 0-7 diagonal. */
+static const int kuhn[6][4] = {{0, 1, 3, 7}, {0, 1, 5, 7}, {0, 2, 3, 7},
+                               {0, 2, 6, 7}, {0, 4, 5, 7}, {0, 4, 6, 7}};
+
+typedef struct tri_list {
+  float *v;
+  int n, cap;
+} tri_list;
+
+static int tri_push(tri_list *t, const double *a, const double *b, const double *c)
+{
+  if (t->n == t->cap) {
+    int cap = t->cap ? 2 * t->cap : 256;
+    float *v = realloc(t->v, sizeof *v * 9 * (size_t)cap);
+    if (!v) return -1;
+    t->v = v, t->cap = cap;
+  }
+  float *o = t->v + 9 * t->n++;
+  for (int k = 0; k < 3; k++) o[k] = (float)a[k], o[3 + k] = (float)b[k], o[6 + k] = (float)c[k];
+  return 0;
+}
+
+/* The 0 crossing on the edge between corners i and j of a tetrahedron. */
+static void crossing(const double p[4][3], const double f[4], int i, int j, double out[3])
+{
+  double t = f[i] / (f[i] - f[j]);
+  for (int k = 0; k < 3; k++) out[k] = p[i][k] + t * (p[j][k] - p[i][k]);
+}
+
+/* Triangles of one tetrahedron (f = field - 0.5, > 0 inside), wound so that
+   (b - a) x (c - a) points out of the blob (towards the lower field). */
+static int tetra(tri_list *t, const double p[4][3], const double f[4])
+{
+  int in[4], nin = 0, out[4], nout = 0;
+  for (int i = 0; i < 4; i++) {
+    if (f[i] > 0) in[nin++] = i;
+    else out[nout++] = i;
+  }
+  if (nin == 0 || nin == 4) return 0;
+  double q[4][3];
+  int nq = 0;
+  if (nin == 1 || nin == 3) {
+    int apex = nin == 1 ? in[0] : out[0];
+    const int *other = nin == 1 ? out : in;
+    for (int k = 0; k < 3; k++) crossing(p, f, apex, other[k], q[nq++]);
+  } else {
+    crossing(p, f, in[0], out[0], q[0]);
+    crossing(p, f, in[0], out[1], q[1]);
+    crossing(p, f, in[1], out[1], q[2]);
+    crossing(p, f, in[1], out[0], q[3]);
+    nq = 4;
+  }
+  /* outward: from the inside corners' centre to the outside corners' */
+  double ci[3] = {0, 0, 0}, co[3] = {0, 0, 0}, dir[3];
+  for (int k = 0; k < 3; k++) {
+    for (int i = 0; i < nin; i++) ci[k] += p[in[i]][k] / nin;
+    for (int i = 0; i < nout; i++) co[k] += p[out[i]][k] / nout;
+    dir[k] = co[k] - ci[k];
+  }
+  for (int s = 0; s < nq - 2; s++) { /* a fan over the crossing points */
+    const double *a = q[0], *b = q[s + 1], *c = q[s + 2];
+    double u[3], v[3];
+    for (int k = 0; k < 3; k++) u[k] = b[k] - a[k], v[k] = c[k] - a[k];
+    double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    double dot = n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2];
+    if (dot == 0) continue; /* no area */
+    if ((dot > 0 ? tri_push(t, a, b, c) : tri_push(t, a, c, b)) != 0) return -1;
+  }
+  return 0;
+}
+
+static int build_blobby(render_build *b, const ri_call *c)
+{
+  blobby_data *d = calloc(1, sizeof *d);
+  if (!d) return RENDER_ENOMEM;
+  float box[6];
+  int rc = blobby_compile(b, c, d, box);
+  if (rc) {
+    blobby_free(d);
+    return rc;
+  }
+  render_geom *g = render_geom_new(b, c, d, blobby_free);
+  if (!g) {
+    blobby_free(d);
+    return RENDER_ENOMEM;
+  }
+  if (!(box[1] >= box[0])) { /* no leaf with a volume */
+    render_geom_unref(g);
+    return 0;
+  }
+  /* cells of about 6 pixels, from the box's raster size */
+  float ext[3] = {box[1] - box[0], box[3] - box[2], box[5] - box[4]};
+  float longest = fmaxf(ext[0], fmaxf(ext[1], ext[2]));
+  int ncell = 32;
+  const render_camera *cam = render_build_camera(b);
+  if (cam) {
+    float lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    int ok = 1;
+    for (int j = 0; j < 8 && ok; j++) {
+      double q[3] = {box[j & 1], box[2 + (j >> 1 & 1)], box[4 + (j >> 2)]}, o[3];
+      render_mat_xform(g->obj_to_cam[0], q, o);
+      float of[3] = {(float)o[0], (float)o[1], (float)o[2]}, r[3];
+      ok = render_camera_project(cam, of, r);
+      for (int k = 0; ok && k < 2; k++) lo[k] = fminf(lo[k], r[k]), hi[k] = fmaxf(hi[k], r[k]);
+    }
+    if (ok) ncell = (int)(fmaxf(hi[0] - lo[0], hi[1] - lo[1]) / 12);
+    else ncell = 64;
+  }
+  ncell = ncell < 8 ? 8 : ncell > 64 ? 64 : ncell;
+  d->cell = longest / ncell;
+  int n[3];
+  for (int k = 0; k < 3; k++) n[k] = (int)ceilf(ext[k] / d->cell) + 1;
+  /* field samples at the lattice: (n+1)^3 values, minus 0.5 */
+  size_t nx = (size_t)n[0] + 1, ny = (size_t)n[1] + 1, nz = (size_t)n[2] + 1;
+  double *f = malloc(sizeof *f * nx * ny * nz);
+  if (!f) {
+    render_geom_unref(g);
+    return RENDER_ENOMEM;
+  }
+  double org[3];
+  for (int k = 0; k < 3; k++) org[k] = box[2 * k] - 0.5 * (n[k] * d->cell - ext[k]);
+  for (size_t z = 0; z < nz; z++)
+    for (size_t y = 0; y < ny; y++)
+      for (size_t x = 0; x < nx; x++) {
+        double p[3] = {org[0] + x * d->cell, org[1] + y * d->cell, org[2] + z * d->cell};
+        f[(z * ny + y) * nx + x] = field_at(d, p, NULL) - 0.5;
+      }
+  tri_list t = {NULL, 0, 0};
+  for (size_t z = 0; z + 1 < nz && !rc; z++)
+    for (size_t y = 0; y + 1 < ny && !rc; y++)
+      for (size_t x = 0; x + 1 < nx && !rc; x++)
+        for (int k = 0; k < 6 && !rc; k++) {
+          double p[4][3], fv[4];
+          for (int i = 0; i < 4; i++) {
+            int cnr = kuhn[k][i];
+            size_t cx = x + (cnr & 1), cy = y + (cnr >> 1 & 1), cz = z + (cnr >> 2 & 1);
+            p[i][0] = org[0] + cx * d->cell, p[i][1] = org[1] + cy * d->cell;
+            p[i][2] = org[2] + cz * d->cell;
+            fv[i] = f[(cz * ny + cy) * nx + cx];
+          }
+          if (tetra(&t, p, fv)) rc = RENDER_ENOMEM;
+        }
+  free(f);
+  d->tri = t.v, d->ntri = t.n;
+  for (int i = 0; i < d->ntri && !rc; i++) {
+    const float *tv = d->tri + 9 * i;
+    double ctr[3];
+    for (int k = 0; k < 3; k++) ctr[k] = (tv[k] + tv[3 + k] + tv[6 + k]) / 3.0;
+    int leaf = 0;
+    field_at(d, ctr, &leaf);
+    if (leaf >= c->args[0].i) leaf = 0;
+    render_patch p = render_poly_piece(&blobby_class, g, i, leaf);
+    p.face = 0; /* Blobby: one uniform item */
+    rc = render_submit(b, &p);
+  }
+  render_geom_unref(g);
+  return rc;
+}
+
+#endif /* GEOM_POLY_LIVE */
 
 const render_geom_entry render_geom_curves[] = {
+#ifdef GEOM_POLY_LIVE
+  {GOBO_REQ_Points, build_points},
+  {GOBO_REQ_Curves, build_curves},
+  {GOBO_REQ_Blobby, build_blobby},
+#endif
   {GOBO_REQ_COUNT, NULL},
 };
