@@ -31,7 +31,7 @@ endif
 # The backend of libri (and rendrib) once libri is there.
 have_libri = is_variable('libri_dep')
 if have_libri
-  render_src += files('src/backend.c', 'src/prim.c')
+  render_src += files('src/backend.c', 'src/prim.c', 'src/pipeline.c')
   # geometry (geom.h): one file and one table per family of requests
   render_src += files('src/geom_quadric.c', 'src/geom_patch.c', 'src/geom_subdiv.c',
                       'src/geom_poly.c', 'src/geom_curves.c', 'src/geom_proc.c')

@@ -170,6 +170,10 @@ struct render_grid {
   const float *aov[RENDER_MAX_AOV]; /* per declared output variable, or NULL (zero) */
   int matte;            /* Matte: hides what is behind, adds nothing */
   int smooth;           /* ShadingInterpolation "smooth": colours interpolated */
+  /* Sides 1: 1 drops micropolygons whose (dPdu x dPdv) faces away from the eye (their
+     raster winding is clockwise with y down), -1 those facing it (the orientation
+     reversed), 0 (Sides 2) none. */
+  int backface;
 };
 
 typedef struct render_frame render_frame;
@@ -194,6 +198,13 @@ typedef struct render_stats {
   long grids, grids_culled, micropolygons, samples, sample_tests, fragments;
   double t_sample, t_filter, t_display; /* seconds, summed over threads */
   size_t peak_bucket_bytes;
+  /* Pieces of geometry (the libri backend's pipeline; 0 for frames fed only with grids):
+     nodes filed or made by splitting, those hidden before they were split or diced,
+     diced grids never shaded because every bucket found them hidden (occlusion culling
+     before shading), grids shaded. */
+  long pieces, pieces_hidden, grids_hidden, grids_shaded;
+  double t_process, t_shade; /* bound/split/dice (+ displacement) and shading, CPU s */
+  size_t peak_grid_bytes;    /* most bytes held at once by pieces and grids */
 } render_stats;
 void render_frame_stats(const render_frame *f, render_stats *st);
 

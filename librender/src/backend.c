@@ -6,10 +6,13 @@
  * transform snapshot, becomes a parametric surface and is diced, shaded and handed to the
  * frame; WorldEnd renders the frame and delivers it to the displays.
  */
+#include "pipeline.h"
 #include "render_int.h"
-#include "prim.h"
 #ifdef GOBO_HAVE_SLVM
 #include "shade.h"
+#endif
+#ifdef GOBO_HAVE_TEXTURE
+#include "texture.h"
 #endif
 
 #include <ri.h>
@@ -19,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <time.h>
 
 typedef struct rbackend {
@@ -26,14 +30,19 @@ typedef struct rbackend {
   render_options saved;  /* at FrameBegin */
   int have_saved;
   render_frame *frame;   /* between WorldBegin and WorldEnd */
+  render_pipeline *pipe; /* the frame's geometry pipeline */
   double w2c[4][4];      /* world -> camera of the frame */
   float ctm[16];         /* the CTM after the last transform before WorldBegin */
   double t_world;        /* when WorldBegin came (thread CPU time) */
   char *shader_path;     /* Option "searchpath" "shader" */
+  char *texture_path;    /* Option "searchpath" "texture" */
+#ifdef GOBO_HAVE_TEXTURE
+  render_textures *tex;  /* of the RiBegin..RiEnd: Make* and the shaders' lookups */
+#endif
 #ifdef GOBO_HAVE_SLVM
   render_shaders *shaders; /* of the frame */
 #endif
-  long prims;
+  double t_parse0;       /* wall clock at WorldBegin */
 } rbackend;
 
 static render_settings settings;
@@ -253,6 +262,7 @@ static void on_option(void *self, const ri_call *c)
     const char *v = ((const RtString *)p->value)[0];
     if (!strcmp(p->name, "display")) set_path(&b->opt.display_path, v);
     else if (!strcmp(p->name, "shader")) set_path(&b->shader_path, v);
+    else if (!strcmp(p->name, "texture")) set_path(&b->texture_path, v);
   }
 }
 
@@ -310,11 +320,27 @@ static void on_world_begin(void *self, const ri_call *c)
   }
   b->frame = render_frame_create(&o);
   render_options_finish(&o);
+  if (!b->frame) return;
+  void *shaders = NULL;
 #ifdef GOBO_HAVE_SLVM
   b->shaders = render_shaders_create(b->shader_path, &b->opt);
+  shaders = b->shaders;
 #endif
+#ifdef GOBO_HAVE_TEXTURE
+  if (b->tex) {
+    render_textures_searchpath(b->tex, b->texture_path);
+    render_textures_camera(b->tex, (const double(*)[4])b->w2c);
+    if (b->shaders) render_shaders_textures(b->shaders, b->tex);
+  }
+#endif
+  b->pipe = render_pipeline_create(b->frame, &b->opt, shaders, (const double(*)[4])b->w2c);
+  if (!b->pipe) {
+    render_msg(&b->opt, RENDER_ERROR, "WorldBegin: out of memory");
+    render_frame_destroy(b->frame);
+    b->frame = NULL;
+  }
   b->t_world = cpu_now();
-  b->prims = 0;
+  b->t_parse0 = now();
 }
 
 static void on_world_end(void *self, const ri_call *c)
@@ -329,18 +355,30 @@ static void on_world_end(void *self, const ri_call *c)
     render_msg(&b->opt, RENDER_ERROR, "the frame failed to render (error %d)", rc);
   if (settings.stats) {
     render_stats st;
+    render_pipeline_stats ps;
     render_frame_stats(b->frame, &st);
+    render_pipeline_get_stats(b->pipe, &ps);
+    struct rusage ru;
+    long maxrss = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : 0;
     fprintf(stderr,
-            "rendrib stats: primitives %ld, grids %ld (bucket culls %ld), micropolygons %ld, "
-            "samples %ld, sample tests %ld, fragments %ld\n"
-            "rendrib stats: CPU seconds: dice+shade %.3f, sample+hide %.3f, filter %.3f, "
-            "display %.3f (summed over threads); hider wall %.3f s; peak bucket %.1f KiB\n",
-            b->prims, st.grids, st.grids_culled, st.micropolygons, st.samples,
-            st.sample_tests, st.fragments, c0 - b->t_world, st.t_sample, st.t_filter,
-            st.t_display, t1 - t0, st.peak_bucket_bytes / 1024.0);
+            "rendrib stats: primitives %ld, pieces %ld (%ld hidden or off screen), grids %ld "
+            "(%ld never shaded: occluded), bucket culls %ld, micropolygons %ld, "
+            "shaded points %ld, samples %ld, sample tests %ld, fragments %ld\n"
+            "rendrib stats: CPU seconds: parse+bound %.3f, split/dice %.3f, displacement %.3f, "
+            "shading %.3f, sampling %.3f, filtering %.3f, output %.3f (summed over threads); "
+            "render wall %.3f s, world wall %.3f s\n"
+            "rendrib stats: peak memory: grids and pieces %.1f MiB, one bucket's samples "
+            "%.1f KiB, process max RSS %.1f MiB\n",
+            ps.requests, st.pieces, st.pieces_hidden, st.grids, st.grids_hidden,
+            st.grids_culled, st.micropolygons, ps.shaded_points, st.samples, st.sample_tests,
+            st.fragments, c0 - b->t_world, st.t_process - ps.t_displace, ps.t_displace,
+            st.t_shade, st.t_sample, st.t_filter, st.t_display, t1 - t0, t1 - b->t_parse0,
+            st.peak_grid_bytes / 1048576.0, st.peak_bucket_bytes / 1024.0, maxrss / 1024.0);
   }
   render_frame_destroy(b->frame);
   b->frame = NULL;
+  render_pipeline_destroy(b->pipe);
+  b->pipe = NULL;
 #ifdef GOBO_HAVE_SLVM
   render_shaders_destroy(b->shaders);
   b->shaders = NULL;
@@ -349,166 +387,24 @@ static void on_world_end(void *self, const ri_call *c)
 
 /* ------------------------------------------------------------------ primitives */
 
-/* The graphics state of the primitive now arriving; 0 when there is no frame. */
-static int prim_env(rbackend *b, const ri_call *c, render_prim_env *env)
+/* Every geometry request goes to the pipeline, which dispatches it to its table. */
+static void on_geom(void *self, const ri_call *c)
 {
-  if (!b->frame) return 0;
-  ri_state *s = ri_state_current();
-  if (!s) return 0;
-  memset(env, 0, sizeof *env);
-  env->frame = b->frame;
-  double ctm[4][4];
-  const RtFloat *m = ri_state_ctm(s);
-  for (int i = 0; i < 16; i++) ctm[i / 4][i % 4] = m[i];
-  render_mat_mul(env->obj_to_cam, ctm, b->w2c);
-  int n = 0;
-  const RtFloat *cs = ri_state_color(s, &n);
-  for (int k = 0; k < 3; k++) env->Cs[k] = cs && n > 0 ? cs[k < n ? k : n - 1] : 1;
-  const RtFloat *os = ri_state_opacity(s, &n);
-  for (int k = 0; k < 3; k++) env->Os[k] = os && n > 0 ? os[k < n ? k : n - 1] : 1;
-  /* a constant or uniform Cs / Os on the primitive wins (varying ones: not yet) */
-  const ri_param *p;
-  if ((p = param(c, "Cs")) && p->nvalues >= 3)
-    for (int k = 0; k < 3; k++) env->Cs[k] = ((const RtFloat *)p->value)[k];
-  if ((p = param(c, "Os")) && p->nvalues >= 3)
-    for (int k = 0; k < 3; k++) env->Os[k] = ((const RtFloat *)p->value)[k];
-  env->shading_rate = ri_state_shading_rate(s);
-  env->matte = ri_state_matte(s);
-  env->smooth = 1; /* micropolygons are small: Gouraud costs little and hides facets */
-#ifdef GOBO_HAVE_SLVM
-  if (b->shaders) {
-    render_surface *r = render_surface_begin(b->shaders, s, render_frame_camera(b->frame),
-                                             (const double(*)[4])env->obj_to_cam,
-                                             (const double(*)[4])b->w2c);
-    if (r) env->shade = render_surface_shade, env->shade_ctx = r;
-  }
+  rbackend *b = self;
+  if (!b->pipe) return;
+  render_pipeline_request(b->pipe, c);
+}
+
+#ifdef GOBO_HAVE_TEXTURE
+/* MakeTexture, MakeBump, MakeLatLongEnvironment, MakeCubeFaceEnvironment, MakeShadow. */
+static void on_make(void *self, const ri_call *c)
+{
+  rbackend *b = self;
+  if (!b->tex) return;
+  render_textures_searchpath(b->tex, b->texture_path);
+  render_make(b->tex, c);
+}
 #endif
-  ri_state_unref(s);
-  b->prims++;
-  return 1;
-}
-
-/* After a primitive is diced. */
-static void prim_done(render_prim_env *env)
-{
-#ifdef GOBO_HAVE_SLVM
-  render_surface_end(env->shade_ctx);
-#endif
-  env->shade_ctx = NULL;
-}
-
-static void quadric_args(int kind, const ri_call *c, render_quadric *q)
-{
-  q->kind = kind;
-  memset(q->a, 0, sizeof q->a);
-  if (kind == RENDER_HYPERBOLOID) {
-    for (int k = 0; k < 3; k++) {
-      q->a[k] = c->args[0].fv ? c->args[0].fv[k] : 0;
-      q->a[3 + k] = c->args[1].fv ? c->args[1].fv[k] : 0;
-    }
-    q->a[6] = c->args[2].f;
-    return;
-  }
-  for (int i = 0; i < c->nargs && i < 8; i++) q->a[i] = c->args[i].f;
-}
-
-static void quadric(void *self, const ri_call *c, int kind)
-{
-  rbackend *b = self;
-  render_prim_env env;
-  if (!prim_env(b, c, &env)) return;
-  render_quadric q0, q1;
-  quadric_args(kind, c, &q0);
-  int moving = c->nkeys > 1 && c->keys;
-  if (moving) quadric_args(kind, &c->keys[c->nkeys - 1], &q1);
-  if (render_prim_dice(&env, render_quadric_eval, &q0, moving ? &q1 : NULL) == RENDER_ENOMEM)
-    render_msg(&b->opt, RENDER_ERROR, "%s: out of memory", c->info->name);
-  prim_done(&env);
-}
-
-static void on_sphere(void *self, const ri_call *c) { quadric(self, c, RENDER_SPHERE); }
-static void on_cone(void *self, const ri_call *c) { quadric(self, c, RENDER_CONE); }
-static void on_cylinder(void *self, const ri_call *c) { quadric(self, c, RENDER_CYLINDER); }
-static void on_hyperboloid(void *self, const ri_call *c) { quadric(self, c, RENDER_HYPERBOLOID); }
-static void on_paraboloid(void *self, const ri_call *c) { quadric(self, c, RENDER_PARABOLOID); }
-static void on_disk(void *self, const ri_call *c) { quadric(self, c, RENDER_DISK); }
-static void on_torus(void *self, const ri_call *c) { quadric(self, c, RENDER_TORUS); }
-
-/* A convex polygon of n points (3 floats each) as a fan of degenerate bilinear patches. */
-static void polygon(rbackend *b, const render_prim_env *env, const RtFloat *P, const int *idx,
-                    int n, int npoints)
-{
-  for (int k = 1; k + 1 < n; k++) {
-    int i0 = idx ? idx[0] : 0, i1 = idx ? idx[k] : k, i2 = idx ? idx[k + 1] : k + 1;
-    if (i0 < 0 || i1 < 0 || i2 < 0 || i0 >= npoints || i1 >= npoints || i2 >= npoints) {
-      render_msg(&b->opt, RENDER_ERROR, "polygon vertex index out of range");
-      return;
-    }
-    render_bilinear q;
-    memcpy(q.p[0], P + 3 * i0, sizeof q.p[0]);
-    memcpy(q.p[1], P + 3 * i1, sizeof q.p[1]);
-    memcpy(q.p[2], P + 3 * i0, sizeof q.p[2]);
-    memcpy(q.p[3], P + 3 * i2, sizeof q.p[3]);
-    render_prim_dice(env, render_bilinear_eval, &q, NULL);
-  }
-}
-
-static const RtFloat *points(rbackend *b, const ri_call *c, int *n)
-{
-  const ri_param *p = param(c, "P");
-  if (!p || p->decl.type == GOBO_TYPE_STRING || p->nvalues < 3) {
-    render_msg(&b->opt, RENDER_ERROR, "%s without \"P\"", c->info->name);
-    return NULL;
-  }
-  *n = p->nvalues / 3;
-  return p->value;
-}
-
-static void on_polygon(void *self, const ri_call *c)
-{
-  rbackend *b = self;
-  render_prim_env env;
-  int n;
-  const RtFloat *P = points(b, c, &n);
-  if (!P || !prim_env(b, c, &env)) return;
-  polygon(b, &env, P, NULL, n, n);
-  prim_done(&env);
-}
-
-static void on_points_polygons(void *self, const ri_call *c)
-{
-  rbackend *b = self;
-  render_prim_env env;
-  int n;
-  const RtFloat *P = points(b, c, &n);
-  if (!P || !prim_env(b, c, &env)) return;
-  const RtInt *nv = c->args[0].iv, *vi = c->args[1].iv;
-  int off = 0;
-  for (int f = 0; f < c->args[0].n; f++) {
-    if (nv[f] < 3 || off + nv[f] > c->args[1].n) break;
-    polygon(b, &env, P, vi + off, nv[f], n);
-    off += nv[f];
-  }
-  prim_done(&env);
-}
-
-static void on_patch(void *self, const ri_call *c)
-{
-  rbackend *b = self;
-  render_prim_env env;
-  const char *type = c->args[0].s ? c->args[0].s : "";
-  if (strcmp(type, "bilinear")) {
-    render_msg(&b->opt, RENDER_WARNING, "Patch \"%s\": only bilinear patches render yet", type);
-    return;
-  }
-  int n;
-  const RtFloat *P = points(b, c, &n);
-  if (!P || n < 4 || !prim_env(b, c, &env)) return;
-  render_bilinear q;
-  memcpy(q.p, P, sizeof q.p);
-  render_prim_dice(&env, render_bilinear_eval, &q, NULL);
-  prim_done(&env);
-}
 
 /* ------------------------------------------------------------------ the table */
 
@@ -522,10 +418,15 @@ static void rb_end(void *self)
 {
   rbackend *b = self;
   if (b->frame) render_frame_destroy(b->frame);
+  render_pipeline_destroy(b->pipe);
 #ifdef GOBO_HAVE_SLVM
   render_shaders_destroy(b->shaders);
 #endif
   free(b->shader_path);
+  free(b->texture_path);
+#ifdef GOBO_HAVE_TEXTURE
+  render_textures_destroy(b->tex);
+#endif
   if (b->have_saved) render_options_finish(&b->saved);
   render_options_finish(&b->opt);
   free(b);
@@ -540,6 +441,9 @@ static int factory(const char *target, void *user, const ri_backend_impl **out, 
   if (!b) return RIE_NOMEM;
   render_options_init(&b->opt);
   for (int i = 0; i < 4; i++) b->ctm[5 * i] = 1;
+#ifdef GOBO_HAVE_TEXTURE
+  b->tex = render_textures_create(&b->opt);
+#endif
   *out = &impl;
   *self = b;
   return 0;
@@ -576,16 +480,17 @@ int render_register_backend(void)
   impl.call[GOBO_REQ_FrameEnd] = on_frame_end;
   impl.call[GOBO_REQ_WorldBegin] = on_world_begin;
   impl.call[GOBO_REQ_WorldEnd] = on_world_end;
-  impl.call[GOBO_REQ_Sphere] = on_sphere;
-  impl.call[GOBO_REQ_Cone] = on_cone;
-  impl.call[GOBO_REQ_Cylinder] = on_cylinder;
-  impl.call[GOBO_REQ_Hyperboloid] = on_hyperboloid;
-  impl.call[GOBO_REQ_Paraboloid] = on_paraboloid;
-  impl.call[GOBO_REQ_Disk] = on_disk;
-  impl.call[GOBO_REQ_Torus] = on_torus;
-  impl.call[GOBO_REQ_Polygon] = on_polygon;
-  impl.call[GOBO_REQ_PointsPolygons] = on_points_polygons;
-  impl.call[GOBO_REQ_Patch] = on_patch;
+#ifdef GOBO_HAVE_TEXTURE
+  impl.call[GOBO_REQ_MakeTexture] = on_make;
+  impl.call[GOBO_REQ_MakeBump] = on_make;
+  impl.call[GOBO_REQ_MakeLatLongEnvironment] = on_make;
+  impl.call[GOBO_REQ_MakeCubeFaceEnvironment] = on_make;
+  impl.call[GOBO_REQ_MakeShadow] = on_make;
+#endif
+  /* geometry: the pipeline's tables (a request none has is reported there) */
+  for (int r = 0; r < GOBO_REQ_COUNT; r++)
+    if (!impl.call[r] && (ri_requests[r].kind == GOBO_RK_GEOM || render_pipeline_handles(r)))
+      impl.call[r] = on_geom;
   return ri_backend_register("render", factory, NULL);
 }
 

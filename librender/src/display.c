@@ -22,6 +22,9 @@ extern const gobo_dspy_driver gobo_dspy_file;
 #ifdef GOBO_HAVE_OPENEXR
 extern const gobo_dspy_driver gobo_dspy_openexr;
 #endif
+#ifdef GOBO_HAVE_TEXTURE
+extern const gobo_dspy_driver gobo_dspy_zfile, gobo_dspy_shadow;
+#endif
 
 #ifndef GOBO_DISPLAY_DIR
 #define GOBO_DISPLAY_DIR "/usr/local/lib/gobo/display"
@@ -41,6 +44,9 @@ static const gobo_dspy_driver *builtin_driver(const char *type)
 #endif
 #ifdef GOBO_HAVE_OPENEXR
     {"openexr", &gobo_dspy_openexr}, {"exr", &gobo_dspy_openexr},
+#endif
+#ifdef GOBO_HAVE_TEXTURE
+    {"zfile", &gobo_dspy_zfile}, {"shadow", &gobo_dspy_shadow}, /* depth maps (texture.c) */
 #endif
   };
   for (size_t i = 0; i < sizeof tab / sizeof tab[0]; i++)
@@ -251,6 +257,8 @@ static int open_display(render_dm *dm, dspy *s, const render_display *d, int pri
   up[n++] = (UserParameter){"origin", 'i', 2, origin, (int)sizeof origin};
   up[n++] = (UserParameter){"OriginalSize", 'i', 2, orig, (int)sizeof orig};
   up[n++] = (UserParameter){"PixelAspectRatio", 'f', 1, &par, (int)sizeof par};
+  float sw[4] = {cam->screen[0], cam->screen[1], cam->screen[2], cam->screen[3]};
+  up[n++] = (UserParameter){"ScreenWindow", 'f', 4, sw, (int)sizeof sw};
   up[n++] = (UserParameter){"Software", 's', 1, &software, (int)sizeof software};
   for (int i = 0; i < d->nparams && n < 64; i++) {
     const render_param *p = &d->params[i];

@@ -59,6 +59,9 @@ typedef struct render_geom {
   render_pv *pv;            /* of key 0 */
   void *data;               /* the class's shared data (control points, topology...) */
   void (*free_data)(void *data);
+  /* Added by the pipeline (render-core; geometry files leave it alone): what shading
+     needs, shared by the pieces (pipeline.c). */
+  struct render_geom_info *info;
 } render_geom;
 
 /* Index of the primitive variable called name in g->pv, or -1. */
@@ -110,7 +113,10 @@ struct render_patch {
 
 /* A new geom for call c: state reference, transform keys, c's parameters except P, Pw,
    Pz (Pw's w is the class's: use render_build_points), P motion keys from c->nkeys.  The
-   builder owns the returned reference.  NULL (reported) on error. */
+   builder owns the returned reference.  NULL (reported) on error; data then stays the
+   builder's to free (on success the geom owns it: free_data runs at the last unref).
+   A parameter whose value count does not match its class's count is reported and left
+   out of pv. */
 render_geom *render_geom_new(render_build *b, const ri_call *c, void *data,
                              void (*free_data)(void *data));
 /* The object-space points of key k of call c: "P" (3 floats), or "Pw" divided by w, or

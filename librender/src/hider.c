@@ -30,7 +30,7 @@ typedef struct grid {
   float bound[6]; /* x0 x1 y0 y1 z0 z1 (raster, depth), motion and blur included */
   float coc;    /* largest depth-of-field offset (raster pixels) of a vertex, 0 if none */
   int matte, smooth;
-  int refs;     /* buckets still to render it */
+  int backface; /* render_grid.backface */
 } grid;
 
 struct render_frame {
@@ -39,8 +39,9 @@ struct render_frame {
   int nsx, nsy, ns;   /* samples per pixel */
   int nvc;            /* floats per vertex / fragment: 6 + AOV floats */
   int nch;            /* floats per output pixel: 5 + AOV floats */
-  grid **grids;
-  int ngrids, capgrids;
+  render_pipe pipe;   /* the pipeline's hooks (process NULL: grids only) */
+  int have_pipe;
+  uint64_t next_id;   /* ids of root nodes, in the order they were filed */
   float *pixels;      /* crop-window pixels, nch each */
   float *ftab;        /* the pixel filter tabulated: ftw x fth values over its support */
   int ftw, fth;
@@ -49,9 +50,11 @@ struct render_frame {
   int finished;
   /* rendering state */
   int nbx, nby, next_bucket, done_buckets, reported_pct;
-  int **bucket_grids; /* per bucket: grid indices */
-  int *bucket_ngrids;
+  render_node ***roots; /* per bucket: the root nodes filed there */
+  int *nroots, *caproots;
+  size_t bytes, peak_bytes; /* held by nodes and grids (under lock) */
   pthread_mutex_t lock;
+  pthread_cond_t changed; /* a node finished being processed or shaded */
   render_dm *dm;
   int error;
 };
@@ -135,7 +138,21 @@ render_frame *render_frame_create(const render_options *opt)
     }
   f->width = f->cam.crop_px[1] - f->cam.crop_px[0] + 1;
   f->height = f->cam.crop_px[3] - f->cam.crop_px[2] + 1;
+  int bw = f->opt.bucket_size[0], bh = f->opt.bucket_size[1];
+  f->nbx = (f->width + bw - 1) / bw;
+  f->nby = (f->height + bh - 1) / bh;
+  int nb = f->nbx * f->nby;
+  f->roots = calloc(nb, sizeof *f->roots);
+  f->nroots = calloc(nb, sizeof *f->nroots);
+  f->caproots = calloc(nb, sizeof *f->caproots);
+  if (!f->roots || !f->nroots || !f->caproots) {
+    free(f->roots), free(f->nroots), free(f->caproots), free(f->ftab);
+    render_options_finish(&f->opt);
+    free(f);
+    return NULL;
+  }
   pthread_mutex_init(&f->lock, NULL);
+  pthread_cond_init(&f->changed, NULL);
   return f;
 }
 
@@ -169,59 +186,33 @@ static int project(const render_camera *cam, const float *src, float *dst, int n
   return ok;
 }
 
-int render_frame_add_grid(render_frame *f, const render_grid *rg)
+/* Projects P (and P1) of an nu x nv grid into a new grid with its raster bound (both
+   shutter positions, widened by the blur circle); NULL when no vertex projects (*err 0)
+   or without memory (*err RENDER_ENOMEM). */
+static grid *grid_project(render_frame *f, int nu, int nv, const float *P, const float *P1,
+                          int *err)
 {
-  if (!f || !rg || rg->nu < 2 || rg->nv < 2 || !rg->P || !rg->Ci) return RENDER_EBADARG;
-  if (f->finished) return RENDER_EBADARG;
-  if (f->opt.grid_sink) f->opt.grid_sink(f->opt.grid_sink_user, rg);
-  if (f->opt.sink_only) return RENDER_OK;
-  int n = rg->nu * rg->nv;
+  int n = nu * nv;
+  *err = RENDER_OK;
   grid *g = calloc(1, sizeof *g);
-  if (!g) return RENDER_ENOMEM;
-  g->nu = rg->nu, g->nv = rg->nv;
-  g->matte = rg->matte, g->smooth = rg->smooth;
+  if (!g) goto nomem;
+  g->nu = nu, g->nv = nv;
   g->P = malloc(sizeof(float) * 3 * n);
-  g->V = malloc(sizeof(float) * f->nvc * n);
-  int moving = rg->P1 && f->cam.shutter[1] > f->cam.shutter[0];
+  int moving = P1 && f->cam.shutter[1] > f->cam.shutter[0];
   if (moving) g->P1 = malloc(sizeof(float) * 3 * n);
-  if (!g->P || !g->V || (moving && !g->P1)) goto nomem;
-  int ok = project(&f->cam, rg->P, g->P, n);
-  if (moving) ok += project(&f->cam, rg->P1, g->P1, n);
+  if (!g->P || (moving && !g->P1)) goto nomem;
+  int ok = project(&f->cam, P, g->P, n);
+  if (moving) ok += project(&f->cam, P1, g->P1, n);
   if (!ok) {
     grid_free(g);
-    return RENDER_OK;
+    return NULL;
   }
-  for (int i = 0; i < n; i++) {
-    float *v = g->V + (size_t)f->nvc * i;
-    memcpy(v, rg->Ci + 3 * i, 3 * sizeof(float));
-    if (rg->Oi) memcpy(v + 3, rg->Oi + 3 * i, 3 * sizeof(float));
-    else v[3] = v[4] = v[5] = 1;
-    int k = 6;
-    for (int a = 0; a < f->opt.naov; a++) {
-      int sz = f->opt.aov_size[a];
-      for (int c = 0; c < sz; c++) v[k + c] = rg->aov[a] ? rg->aov[a][sz * i + c] : 0;
-      k += sz;
-    }
-  }
-  if (!g->smooth) {
-    int nmp = (g->nu - 1) * (g->nv - 1);
-    g->mpflat = malloc(sizeof(float) * f->nvc * nmp);
-    if (!g->mpflat) goto nomem;
-    for (int j = 0; j < g->nv - 1; j++)
-      for (int i = 0; i < g->nu - 1; i++) {
-        float *o = g->mpflat + (size_t)f->nvc * (j * (g->nu - 1) + i);
-        const float *a = g->V + (size_t)f->nvc * (j * g->nu + i);
-        const float *b = a + f->nvc, *d = a + (size_t)f->nvc * g->nu, *c = d + f->nvc;
-        for (int k = 0; k < f->nvc; k++) o[k] = 0.25f * (a[k] + b[k] + c[k] + d[k]);
-      }
-  }
-  /* bound: over both shutter positions, widened by the blur circle */
   float b[6] = {INFINITY, -INFINITY, INFINITY, -INFINITY, INFINITY, -INFINITY};
   float coc = 0;
   for (int s = 0; s < (g->P1 ? 2 : 1); s++) {
-    const float *P = s ? g->P1 : g->P;
+    const float *Q = s ? g->P1 : g->P;
     for (int i = 0; i < n; i++) {
-      const float *q = P + 3 * i;
+      const float *q = Q + 3 * i;
       if (q[2] < 0) continue;
       if (q[0] < b[0]) b[0] = q[0];
       if (q[0] > b[1]) b[1] = q[0];
@@ -239,25 +230,372 @@ int render_frame_add_grid(render_frame *f, const render_grid *rg)
   b[0] -= coc, b[1] += coc, b[2] -= coc, b[3] += coc;
   g->coc = coc;
   memcpy(g->bound, b, sizeof b);
-  if (b[4] > f->cam.far_clip || b[1] < 0 || b[0] > f->cam.xres || b[3] < 0 ||
-      b[2] > f->cam.yres) {
-    grid_free(g);
-    return RENDER_OK;
-  }
-  if (f->ngrids == f->capgrids) {
-    int cap = f->capgrids ? 2 * f->capgrids : 64;
-    grid **ng = realloc(f->grids, sizeof *ng * cap);
-    if (!ng) goto nomem;
-    f->grids = ng;
-    f->capgrids = cap;
-  }
-  f->grids[f->ngrids++] = g;
-  f->stats.grids++;
-  f->stats.micropolygons += (long)(g->nu - 1) * (g->nv - 1);
-  return RENDER_OK;
+  return g;
 nomem:
   grid_free(g);
-  return RENDER_ENOMEM;
+  *err = RENDER_ENOMEM;
+  return NULL;
+}
+
+static size_t grid_bytes(const render_frame *f, const grid *g)
+{
+  size_t n = (size_t)g->nu * g->nv, b = sizeof *g + sizeof(float) * 3 * n;
+  if (g->P1) b += sizeof(float) * 3 * n;
+  if (g->V) b += sizeof(float) * f->nvc * n;
+  if (g->mpflat) b += sizeof(float) * f->nvc * (g->nu - 1) * (g->nv - 1);
+  return b;
+}
+
+/* Copies the shaded values of rg into g (V, and the flat colours when not smooth). */
+static int grid_colour(render_frame *f, grid *g, const render_grid *rg)
+{
+  int n = g->nu * g->nv;
+  g->matte = rg->matte, g->smooth = rg->smooth;
+  g->backface = rg->backface;
+  g->V = malloc(sizeof(float) * f->nvc * n);
+  if (!g->V) return RENDER_ENOMEM;
+  for (int i = 0; i < n; i++) {
+    float *v = g->V + (size_t)f->nvc * i;
+    memcpy(v, rg->Ci + 3 * i, 3 * sizeof(float));
+    if (rg->Oi) memcpy(v + 3, rg->Oi + 3 * i, 3 * sizeof(float));
+    else v[3] = v[4] = v[5] = 1;
+    int k = 6;
+    for (int a = 0; a < f->opt.naov; a++) {
+      int sz = f->opt.aov_size[a];
+      for (int c = 0; c < sz; c++) v[k + c] = rg->aov[a] ? rg->aov[a][sz * i + c] : 0;
+      k += sz;
+    }
+  }
+  if (!g->smooth) {
+    int nmp = (g->nu - 1) * (g->nv - 1);
+    g->mpflat = malloc(sizeof(float) * f->nvc * nmp);
+    if (!g->mpflat) return RENDER_ENOMEM;
+    for (int j = 0; j < g->nv - 1; j++)
+      for (int i = 0; i < g->nu - 1; i++) {
+        float *o = g->mpflat + (size_t)f->nvc * (j * (g->nu - 1) + i);
+        const float *a = g->V + (size_t)f->nvc * (j * g->nu + i);
+        const float *b = a + f->nvc, *d = a + (size_t)f->nvc * g->nu, *c = d + f->nvc;
+        for (int k = 0; k < f->nvc; k++) o[k] = 0.25f * (a[k] + b[k] + c[k] + d[k]);
+      }
+  }
+  return RENDER_OK;
+}
+
+/* ------------------------------------------------------------------ nodes
+ *
+ * A node is a piece (to split or dice), a diced grid waiting to be shaded, or a shaded
+ * grid.  It is filed in every bucket its bound touches (its footprint, fp): roots in the
+ * buckets' lists, parts of a split piece reached through it.  Each bucket of the
+ * footprint that has not yet passed the node has its bit set in `seen`; the node is
+ * freed when the last bit is cleared.  A part made by a split gets the bits its parent
+ * still has, so a bucket that passed (or skipped, as hidden) the parent never waits for
+ * the part. */
+enum { N_PIECE, N_BUSY, N_SPLIT, N_DICED, N_SHADING, N_SHADED, N_EMPTY };
+
+struct render_node {
+  render_frame *f;
+  int state;          /* N_* */
+  int fp[4];          /* buckets bx0 bx1 by0 by1 */
+  uint8_t *bits;      /* per footprint bucket (row-major in fp): still to pass it */
+  int refs;           /* bits set */
+  int linked;         /* in its parent's kids (the node outlives its payload until the
+                         parent goes: buckets still walk the parent's kids) */
+  uint64_t id;        /* deterministic: the order of sorting among equal depths */
+  float bound[6];     /* raster x0 x1 y0 y1, depth z0 z1 */
+  void *piece;        /* the pipeline's, until shaded */
+  render_node **kids; /* after a split */
+  int nkids;
+  grid *g;            /* diced (P), then shaded (V too) */
+  size_t bytes;       /* what this node holds, in f->bytes */
+  int err;
+};
+
+render_frame *render_node_frame(const render_node *n);
+render_frame *render_node_frame(const render_node *n)
+{
+  return n->f;
+}
+
+/* The buckets a raster bound touches, widened by the filter (a bucket samples its
+   filter margin).  0 when none. */
+static int footprint(const render_frame *f, const float *b, int fp[4])
+{
+  const render_camera *cam = &f->cam;
+  int bw = f->opt.bucket_size[0], bh = f->opt.bucket_size[1];
+  float hw = f->opt.filter_width[0] / 2, hh = f->opt.filter_width[1] / 2;
+  if (!(b[0] <= b[1]) || !(b[2] <= b[3])) return 0;
+  if (b[4] > f->cam.far_clip || b[5] < f->cam.near_clip) return 0;
+  double x0 = floor((b[0] - hw - 1 - cam->crop_px[0]) / bw);
+  double x1 = floor((b[1] + hw + 1 - cam->crop_px[0]) / bw);
+  double y0 = floor((b[2] - hh - 1 - cam->crop_px[2]) / bh);
+  double y1 = floor((b[3] + hh + 1 - cam->crop_px[2]) / bh);
+  if (x1 < 0 || y1 < 0 || x0 >= f->nbx || y0 >= f->nby) return 0;
+  fp[0] = x0 < 0 ? 0 : (int)x0;
+  fp[1] = x1 >= f->nbx ? f->nbx - 1 : (int)x1;
+  fp[2] = y0 < 0 ? 0 : (int)y0;
+  fp[3] = y1 >= f->nby ? f->nby - 1 : (int)y1;
+  return 1;
+}
+
+static int fp_index(const int fp[4], int bi, int nbx)
+{
+  int bx = bi % nbx, by = bi / nbx;
+  if (bx < fp[0] || bx > fp[1] || by < fp[2] || by > fp[3]) return -1;
+  return (by - fp[2]) * (fp[1] - fp[0] + 1) + (bx - fp[0]);
+}
+
+static void bytes_add(render_frame *f, render_node *n, size_t b)
+{
+  n->bytes += b;
+  f->bytes += b;
+  if (f->bytes > f->peak_bytes) f->peak_bytes = f->bytes;
+}
+
+/* A node with bound b and footprint fp; bits: all set (parent NULL) or the parent's
+   still-set bits inside fp.  NULL when no bucket is left to see it.  Under f->lock (or
+   before rendering). */
+static render_node *node_new(render_frame *f, const render_node *parent, const float *b,
+                             const int fp[4], uint64_t id, int *err)
+{
+  *err = RENDER_OK;
+  int w = fp[1] - fp[0] + 1, h = fp[3] - fp[2] + 1;
+  render_node *n = calloc(1, sizeof *n);
+  uint8_t *bits = malloc((size_t)w * h);
+  if (!n || !bits) {
+    free(n), free(bits);
+    *err = RENDER_ENOMEM;
+    return NULL;
+  }
+  n->f = f;
+  memcpy(n->fp, fp, sizeof n->fp);
+  memcpy(n->bound, b, sizeof n->bound);
+  n->bits = bits;
+  n->id = id;
+  for (int y = fp[2]; y <= fp[3]; y++)
+    for (int x = fp[0]; x <= fp[1]; x++) {
+      int set = 1;
+      if (parent) {
+        int pi = fp_index(parent->fp, y * f->nbx + x, f->nbx);
+        set = pi >= 0 && parent->bits[pi];
+      }
+      bits[(y - fp[2]) * w + (x - fp[0])] = (uint8_t)set;
+      n->refs += set;
+    }
+  if (n->refs == 0) {
+    free(bits), free(n);
+    return NULL;
+  }
+  bytes_add(f, n, sizeof *n + (size_t)w * h);
+  return n;
+}
+
+/* The last bucket passed n: its payload goes; the node itself when no parent lists it. */
+static void node_free(render_node *n)
+{
+  render_frame *f = n->f;
+  if (n->piece && f->pipe.release) f->pipe.release(f->pipe.user, n->piece);
+  n->piece = NULL;
+  if (n->state == N_DICED) f->stats.grids_hidden++;
+  if (n->state == N_PIECE) f->stats.pieces_hidden++;
+  n->state = N_EMPTY;
+  if (n->g) f->bytes -= grid_bytes(f, n->g), n->bytes -= grid_bytes(f, n->g);
+  grid_free(n->g);
+  n->g = NULL;
+  if (n->linked) return;
+  for (int i = 0; i < n->nkids; i++) {
+    render_node *k = n->kids[i];
+    k->linked = 0;
+    if (k->refs == 0) node_free(k);
+  }
+  f->bytes -= n->bytes;
+  free(n->kids);
+  free(n->bits);
+  free(n);
+}
+
+/* Bucket bi has passed n (under f->lock): clears its bit; with rec, the node's parts too
+   (n was hidden there, so everything made of it is). */
+static void node_pass(render_node *n, int bi, int rec)
+{
+  int k = fp_index(n->fp, bi, n->f->nbx);
+  if (k < 0 || !n->bits[k]) return;
+  if (rec)
+    for (int i = 0; i < n->nkids; i++) node_pass(n->kids[i], bi, 1);
+  n->bits[k] = 0;
+  if (--n->refs == 0) node_free(n);
+}
+
+static int file_root(render_frame *f, render_node *n)
+{
+  for (int y = n->fp[2]; y <= n->fp[3]; y++)
+    for (int x = n->fp[0]; x <= n->fp[1]; x++) {
+      int b = y * f->nbx + x;
+      if (f->nroots[b] == f->caproots[b]) {
+        int nc = f->caproots[b] ? 2 * f->caproots[b] : 8;
+        render_node **nl = realloc(f->roots[b], sizeof *nl * nc);
+        if (!nl) return RENDER_ENOMEM;
+        f->roots[b] = nl;
+        f->caproots[b] = nc;
+      }
+      f->roots[b][f->nroots[b]++] = n;
+    }
+  return RENDER_OK;
+}
+
+/* Undoes a root that could not be filed everywhere: the buckets without it pass it. */
+static void unfile_root(render_frame *f, render_node *n)
+{
+  for (int b = 0; b < f->nbx * f->nby; b++) {
+    int k = fp_index(n->fp, b, f->nbx);
+    if (k < 0) continue;
+    int found = 0;
+    for (int i = 0; i < f->nroots[b]; i++) found |= f->roots[b][i] == n;
+    if (!found) node_pass(n, b, 0);
+  }
+}
+
+void render_frame_set_pipe(render_frame *f, const render_pipe *p)
+{
+  f->pipe = *p;
+  f->have_pipe = 1;
+}
+
+int render_frame_add_piece(render_frame *f, void *piece, const float b[6])
+{
+  int fp[4], err;
+  if (!f || f->finished) return RENDER_EBADARG;
+  f->stats.pieces++;
+  render_node *n = footprint(f, b, fp) ? node_new(f, NULL, b, fp, f->next_id++, &err) : NULL;
+  if (!n) {
+    f->stats.pieces_hidden++;
+    if (f->pipe.release) f->pipe.release(f->pipe.user, piece);
+    return RENDER_OK;
+  }
+  n->piece = piece;
+  if (file_root(f, n)) {
+    unfile_root(f, n);
+    return RENDER_ENOMEM;
+  }
+  return RENDER_OK;
+}
+
+int render_frame_add_grid(render_frame *f, const render_grid *rg)
+{
+  if (!f || !rg || rg->nu < 2 || rg->nv < 2 || !rg->P || !rg->Ci) return RENDER_EBADARG;
+  if (f->finished) return RENDER_EBADARG;
+  if (f->opt.grid_sink) f->opt.grid_sink(f->opt.grid_sink_user, rg);
+  if (f->opt.sink_only) return RENDER_OK;
+  int err, fp[4];
+  grid *g = grid_project(f, rg->nu, rg->nv, rg->P, rg->P1, &err);
+  if (!g) return err;
+  if ((err = grid_colour(f, g, rg)) || !footprint(f, g->bound, fp)) {
+    grid_free(g);
+    return err;
+  }
+  render_node *n = node_new(f, NULL, g->bound, fp, f->next_id++, &err);
+  if (!n) {
+    grid_free(g);
+    return err;
+  }
+  n->state = N_SHADED;
+  n->g = g;
+  bytes_add(f, n, grid_bytes(f, g));
+  f->stats.grids++;
+  f->stats.micropolygons += (long)(g->nu - 1) * (g->nv - 1);
+  if (file_root(f, n)) {
+    unfile_root(f, n);
+    return RENDER_ENOMEM;
+  }
+  return RENDER_OK;
+}
+
+/* A part's id: the parent's and the part's index, mixed (stable whatever the order). */
+static uint64_t kid_id(uint64_t parent, int i)
+{
+  return render_hash3(parent, (uint64_t)i + 1, 0x5eed);
+}
+
+int render_node_split(render_node *n, int nparts, void *const *parts, const float (*b)[6])
+{
+  render_frame *f = n->f;
+  render_node **kids = malloc(sizeof *kids * (nparts > 0 ? nparts : 1));
+  int rc = kids ? RENDER_OK : RENDER_ENOMEM, nk = 0;
+  pthread_mutex_lock(&f->lock);
+  for (int i = 0; i < nparts; i++) {
+    int fp[4], err = RENDER_OK;
+    render_node *k = NULL;
+    f->stats.pieces++;
+    if (kids && footprint(f, b[i], fp)) {
+      /* a part stays inside its parent's footprint: every bucket that may see it
+         reaches it through the parent */
+      fp[0] = fp[0] > n->fp[0] ? fp[0] : n->fp[0];
+      fp[1] = fp[1] < n->fp[1] ? fp[1] : n->fp[1];
+      fp[2] = fp[2] > n->fp[2] ? fp[2] : n->fp[2];
+      fp[3] = fp[3] < n->fp[3] ? fp[3] : n->fp[3];
+      if (fp[0] <= fp[1] && fp[2] <= fp[3]) k = node_new(f, n, b[i], fp, kid_id(n->id, i), &err);
+    }
+    if (err) rc = err;
+    if (k) {
+      k->piece = parts[i];
+      k->linked = 1;
+      kids[nk++] = k;
+    } else {
+      f->stats.pieces_hidden++;
+      if (f->pipe.release) f->pipe.release(f->pipe.user, parts[i]);
+    }
+  }
+  free(n->kids);
+  n->kids = kids;
+  n->nkids = nk;
+  if (kids) bytes_add(f, n, sizeof *kids * (nparts > 0 ? nparts : 1));
+  n->state = N_SPLIT;
+  pthread_mutex_unlock(&f->lock);
+  return rc;
+}
+
+int render_node_dice(render_node *n, int nu, int nv, const float *P, const float *P1)
+{
+  render_frame *f = n->f;
+  int err;
+  if (nu < 2 || nv < 2) return RENDER_EBADARG;
+  grid *g = grid_project(f, nu, nv, P, P1, &err);
+  pthread_mutex_lock(&f->lock);
+  if (g) {
+    n->g = g;
+    n->state = N_DICED;
+    memcpy(n->bound, g->bound, sizeof n->bound);
+    bytes_add(f, n, grid_bytes(f, g));
+    f->stats.grids++;
+    f->stats.micropolygons += (long)(nu - 1) * (nv - 1);
+  } else {
+    n->state = N_EMPTY;
+  }
+  pthread_mutex_unlock(&f->lock);
+  return err;
+}
+
+int render_node_shaded(render_node *n, const render_grid *rg)
+{
+  render_frame *f = n->f;
+  if (!n->g || !rg || !rg->Ci || rg->nu != n->g->nu || rg->nv != n->g->nv)
+    return RENDER_EBADARG;
+  if (f->opt.grid_sink) f->opt.grid_sink(f->opt.grid_sink_user, rg);
+  size_t before = grid_bytes(f, n->g);
+  int rc = grid_colour(f, n->g, rg);
+  pthread_mutex_lock(&f->lock);
+  bytes_add(f, n, grid_bytes(f, n->g) - before);
+  if (rc == RENDER_OK) {
+    n->state = N_SHADED;
+    f->stats.grids_shaded++;
+  }
+  pthread_mutex_unlock(&f->lock);
+  return rc;
+}
+
+size_t render_frame_grid_bytes(const render_frame *f, size_t *peak)
+{
+  if (peak) *peak = f->peak_bytes;
+  return f->bytes;
 }
 
 /* ------------------------------------------------------------------ one bucket */
@@ -279,10 +617,11 @@ typedef struct worker {
   int nfrag, capfrag;
   float *comp;            /* composited sample: nch-1 values + depth */
   float *out;             /* the bucket's filtered pixels */
-  int *order;             /* the bucket's grids sorted by depth */
-  size_t bytes;
+  struct hent *heap;      /* the bucket's nodes, nearest first */
+  int nheap, capheap;
+  void *pt;               /* the pipeline's per-thread context */
   render_stats st;
-  int cap_samples, cap_pixels, cap_order;
+  int cap_samples, cap_pixels;
 } worker;
 
 #define FRAG_HDR 3
@@ -342,7 +681,7 @@ static void pixel_samples(const render_frame *f, int px, int py, sample *out)
     }
 }
 
-static int worker_reserve(worker *w, int sw, int sh, int ngrids)
+static int worker_reserve(worker *w, int sw, int sh)
 {
   render_frame *f = w->f;
   int npx = sw * sh, nsm = npx * f->ns;
@@ -363,19 +702,13 @@ static int worker_reserve(worker *w, int sw, int sh, int ngrids)
     if (!w->pixmaxz || !w->out) return RENDER_ENOMEM;
     w->cap_pixels = npx;
   }
-  if (ngrids > w->cap_order) {
-    free(w->order);
-    w->order = malloc(sizeof(int) * ngrids);
-    if (!w->order) return RENDER_ENOMEM;
-    w->cap_order = ngrids;
-  }
   return RENDER_OK;
 }
 
 static void worker_free(worker *w)
 {
   free(w->smp), free(w->zop), free(w->opfrag), free(w->head), free(w->comp);
-  free(w->pixmaxz), free(w->out), free(w->order), free(w->frag);
+  free(w->pixmaxz), free(w->out), free(w->heap), free(w->frag);
 }
 
 /* Records a fragment at sample index si. */
@@ -413,6 +746,16 @@ static void deposit(worker *w, int si, float z, const float *vals, int matte)
   memcpy(fr + FRAG_HDR, vals, sizeof(float) * f->nvc);
 }
 
+/* Pixel floor(v) relative to s0, clamped to [-1, n] first: raster positions of points near
+   the eye plane are far beyond int range. */
+static int rel_px(float v, int s0, int n)
+{
+  float r = floorf(v) - (float)s0;
+  if (!(r > -1)) return -1; /* NaN too */
+  if (r > (float)n) return n;
+  return (int)r;
+}
+
 static float edge(const float *a, const float *b, float px, float py)
 {
   return (b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0]);
@@ -429,11 +772,13 @@ static int owns(const float *a, const float *b)
    values in flat) against the samples of the sampled rectangle that the box covers. */
 static void sample_tri(worker *w, const float *v0, const float *v1, const float *v2,
                        const float *c0, const float *c1, const float *c2, const float *flat,
-                       int matte, const sample *only, int only_si)
+                       int matte, int backface, const sample *only, int only_si)
 {
   render_frame *f = w->f;
   float area = edge(v0, v1, v2[0], v2[1]);
   if (area == 0 || !isfinite(area)) return;
+  /* raster y runs down: a micropolygon whose dPdu x dPdv faces the eye winds negatively */
+  if ((backface > 0 && area < 0) || (backface < 0 && area > 0)) return;
   if (area < 0) {
     const float *t = v1;
     v1 = v2, v2 = t;
@@ -450,8 +795,8 @@ static void sample_tri(worker *w, const float *v0, const float *v1, const float 
   } else {
     float x0 = fminf(v0[0], fminf(v1[0], v2[0])), x1 = fmaxf(v0[0], fmaxf(v1[0], v2[0]));
     float y0 = fminf(v0[1], fminf(v1[1], v2[1])), y1 = fmaxf(v0[1], fmaxf(v1[1], v2[1]));
-    px0 = (int)floorf(x0) - w->sx0, px1 = (int)floorf(x1) - w->sx0;
-    py0 = (int)floorf(y0) - w->sy0, py1 = (int)floorf(y1) - w->sy0;
+    px0 = rel_px(x0, w->sx0, w->sw), px1 = rel_px(x1, w->sx0, w->sw);
+    py0 = rel_px(y0, w->sy0, w->sh), py1 = rel_px(y1, w->sy0, w->sh);
     if (px0 < 0) px0 = 0;
     if (py0 < 0) py0 = 0;
     if (px1 >= w->sw) px1 = w->sw - 1;
@@ -509,8 +854,8 @@ static void sample_grid(worker *w, const grid *g)
         float y1 = fmaxf(fmaxf(pa[1], pb[1]), fmaxf(pc[1], pd[1]));
         if (x1 < w->sx0 || x0 >= w->sx0 + w->sw || y1 < w->sy0 || y0 >= w->sy0 + w->sh)
           continue;
-        sample_tri(w, pa, pb, pc, ca, cb, cc, flat, g->matte, NULL, 0);
-        sample_tri(w, pa, pc, pd, ca, cc, cd, flat, g->matte, NULL, 0);
+        sample_tri(w, pa, pb, pc, ca, cb, cc, flat, g->matte, g->backface, NULL, 0);
+        sample_tri(w, pa, pc, pd, ca, cc, cd, flat, g->matte, g->backface, NULL, 0);
         continue;
       }
       /* motion blur / depth of field: the micropolygon's bound over the shutter and the
@@ -528,8 +873,8 @@ static void sample_grid(worker *w, const grid *g)
           y0 = fminf(y0, q[1] - ry), y1 = fmaxf(y1, q[1] + ry);
         }
       if (bad) continue;
-      int px0 = (int)floorf(x0) - w->sx0, px1 = (int)floorf(x1) - w->sx0;
-      int py0 = (int)floorf(y0) - w->sy0, py1 = (int)floorf(y1) - w->sy0;
+      int px0 = rel_px(x0, w->sx0, w->sw), px1 = rel_px(x1, w->sx0, w->sw);
+      int py0 = rel_px(y0, w->sy0, w->sh), py1 = rel_px(y1, w->sy0, w->sh);
       if (px0 < 0) px0 = 0;
       if (py0 < 0) py0 = 0;
       if (px1 >= w->sw) px1 = w->sw - 1;
@@ -554,8 +899,8 @@ static void sample_grid(worker *w, const grid *g)
                 q[v][1] += sm->ly * c * cam->coc_raster[1];
               }
             }
-            sample_tri(w, q[0], q[1], q[2], ca, cb, cc, flat, g->matte, sm, si);
-            sample_tri(w, q[0], q[2], q[3], ca, cc, cd, flat, g->matte, sm, si);
+            sample_tri(w, q[0], q[1], q[2], ca, cb, cc, flat, g->matte, g->backface, sm, si);
+            sample_tri(w, q[0], q[2], q[3], ca, cc, cd, flat, g->matte, g->backface, sm, si);
           }
     }
 }
@@ -609,25 +954,148 @@ static void composite(worker *w, int si, float *out)
   for (int c = 0; c < naovf; c++) out[RENDER_CH_AOV + c] = aov[c];
 }
 
-static int grid_cmp_z(const void *pa, const void *pb, const render_frame *f)
+/* The bucket's nodes in a binary heap: nearest bound first, then by id (a fixed order for
+   equal depths, so that ties in the z-buffer resolve the same whatever the threads). */
+typedef struct hent {
+  float z;
+  uint64_t id;
+  render_node *n;
+} hent;
+
+static int hent_less(const hent *a, const hent *b)
 {
-  const grid *a = f->grids[*(const int *)pa], *b = f->grids[*(const int *)pb];
-  if (a->bound[4] != b->bound[4]) return a->bound[4] < b->bound[4] ? -1 : 1;
-  return *(const int *)pa - *(const int *)pb;
+  return a->z < b->z || (a->z == b->z && a->id < b->id);
 }
 
-/* A small merge sort (qsort has no context argument in C99). */
-static void sort_grids(int *v, int *tmp, int n, const render_frame *f)
+static int heap_push(worker *w, render_node *n)
 {
-  if (n < 2) return;
-  int h = n / 2;
-  sort_grids(v, tmp, h, f);
-  sort_grids(v + h, tmp, n - h, f);
-  int i = 0, j = h, k = 0;
-  while (i < h && j < n) tmp[k++] = grid_cmp_z(&v[j], &v[i], f) < 0 ? v[j++] : v[i++];
-  while (i < h) tmp[k++] = v[i++];
-  while (j < n) tmp[k++] = v[j++];
-  memcpy(v, tmp, sizeof(int) * n);
+  if (w->nheap == w->capheap) {
+    int cap = w->capheap ? 2 * w->capheap : 256;
+    hent *nh = realloc(w->heap, sizeof *nh * cap);
+    if (!nh) return RENDER_ENOMEM;
+    w->heap = nh;
+    w->capheap = cap;
+  }
+  hent e = {n->bound[4], n->id, n};
+  int i = w->nheap++;
+  while (i > 0 && hent_less(&e, &w->heap[(i - 1) / 2])) {
+    w->heap[i] = w->heap[(i - 1) / 2];
+    i = (i - 1) / 2;
+  }
+  w->heap[i] = e;
+  return RENDER_OK;
+}
+
+static render_node *heap_pop(worker *w)
+{
+  render_node *top = w->heap[0].n;
+  hent e = w->heap[--w->nheap];
+  int i = 0;
+  for (;;) {
+    int c = 2 * i + 1;
+    if (c >= w->nheap) break;
+    if (c + 1 < w->nheap && hent_less(&w->heap[c + 1], &w->heap[c])) c++;
+    if (!hent_less(&w->heap[c], &e)) break;
+    w->heap[i] = w->heap[c];
+    i = c;
+  }
+  if (w->nheap > 0) w->heap[i] = e;
+  return top;
+}
+
+/* 1 when bound b cannot be seen in the worker's bucket: outside its sampled rectangle,
+   or behind the opaque depth of every sampled pixel it covers (occlusion culling). */
+static int hidden(const worker *w, const float *b)
+{
+  int px0 = rel_px(b[0], w->sx0, w->sw), px1 = rel_px(b[1], w->sx0, w->sw);
+  int py0 = rel_px(b[2], w->sy0, w->sh), py1 = rel_px(b[3], w->sy0, w->sh);
+  if (px1 < 0 || py1 < 0 || px0 >= w->sw || py0 >= w->sh) return 1;
+  if (px0 < 0) px0 = 0;
+  if (py0 < 0) py0 = 0;
+  if (px1 >= w->sw) px1 = w->sw - 1;
+  if (py1 >= w->sh) py1 = w->sh - 1;
+  for (int py = py0; py <= py1; py++)
+    for (int px = px0; px <= px1; px++)
+      if (w->pixmaxz[py * w->sw + px] > b[4]) return 0;
+  return 1;
+}
+
+/* Bucket bi will not be rendered: it passes its roots (under f->lock). */
+static void drain_roots(render_frame *f, int bi)
+{
+  for (int i = 0; i < f->nroots[bi]; i++) node_pass(f->roots[bi][i], bi, 1);
+  f->nroots[bi] = 0;
+}
+
+/* Renders the nodes of bucket bi nearest first: pieces are split or diced when first
+   reached, diced grids shaded when first found visible, shaded grids sampled. */
+static int bucket_nodes(worker *w, int bi)
+{
+  render_frame *f = w->f;
+  int rc = RENDER_OK;
+  pthread_mutex_lock(&f->lock);
+  for (int i = 0; i < f->nroots[bi]; i++)
+    if (rc || (rc = heap_push(w, f->roots[bi][i]))) node_pass(f->roots[bi][i], bi, 1);
+  f->nroots[bi] = 0; /* passed or in the heap */
+  pthread_mutex_unlock(&f->lock);
+  while (w->nheap > 0) {
+    render_node *n = heap_pop(w);
+    pthread_mutex_lock(&f->lock);
+    for (;;) {
+      while (n->state == N_BUSY || n->state == N_SHADING) pthread_cond_wait(&f->changed, &f->lock);
+      if (rc || hidden(w, n->bound)) {
+        if (n->state == N_DICED || n->state == N_SHADED) w->st.grids_culled++;
+        node_pass(n, bi, 1);
+        n = NULL;
+        break;
+      }
+      int st = n->state;
+      if ((st == N_PIECE || st == N_DICED) && f->have_pipe) {
+        n->state = st == N_PIECE ? N_BUSY : N_SHADING;
+        void *piece = n->piece;
+        pthread_mutex_unlock(&f->lock);
+        double t0 = now();
+        if (st == N_PIECE) f->pipe.process(f->pipe.user, w->pt, n, piece);
+        else f->pipe.shade(f->pipe.user, w->pt, n, piece);
+        double t1 = now();
+        if (st == N_PIECE) w->st.t_process += t1 - t0;
+        else w->st.t_shade += t1 - t0;
+        pthread_mutex_lock(&f->lock);
+        if (n->state == N_BUSY || n->state == N_SHADING) n->state = N_EMPTY;
+        if (n->state == N_SHADED || n->state == N_EMPTY) {
+          /* the piece is done with (its grid has the colours) */
+          if (n->piece && f->pipe.release) f->pipe.release(f->pipe.user, n->piece);
+          n->piece = NULL;
+        }
+        pthread_cond_broadcast(&f->changed);
+        if (n->state == N_DICED) { /* a tighter bound: back in the heap */
+          if (heap_push(w, n)) rc = RENDER_ENOMEM;
+          n = NULL;
+          break;
+        }
+        continue;
+      }
+      break;
+    }
+    if (!n) {
+      pthread_mutex_unlock(&f->lock);
+      continue;
+    }
+    if (n->state == N_SPLIT) {
+      for (int i = 0; i < n->nkids && !rc; i++) {
+        render_node *k = n->kids[i];
+        int ki = fp_index(k->fp, bi, f->nbx);
+        if (ki >= 0 && k->bits[ki]) rc = heap_push(w, k);
+      }
+    } else if (n->state == N_SHADED && !f->opt.sink_only) {
+      pthread_mutex_unlock(&f->lock);
+      sample_grid(w, n->g);
+      pthread_mutex_lock(&f->lock);
+    }
+    node_pass(n, bi, 0);
+    pthread_mutex_unlock(&f->lock);
+  }
+  return rc;
 }
 
 static int render_bucket(worker *w, int bi)
@@ -645,8 +1113,12 @@ static int render_bucket(worker *w, int bi)
   w->sy0 = (int)floorf(y0 + 0.5f - hh);
   w->sw = (int)floorf(x1 - 0.5f + hw) + 1 - w->sx0;
   w->sh = (int)floorf(y1 - 0.5f + hh) + 1 - w->sy0;
-  int ng = f->bucket_ngrids[bi];
-  if (worker_reserve(w, w->sw, w->sh, ng * 2 + 1)) return RENDER_ENOMEM;
+  if (worker_reserve(w, w->sw, w->sh)) {
+    pthread_mutex_lock(&f->lock);
+    drain_roots(f, bi);
+    pthread_mutex_unlock(&f->lock);
+    return RENDER_ENOMEM;
+  }
   double t0 = now();
   int npx = w->sw * w->sh, nsm = npx * f->ns;
   for (int p = 0; p < npx; p++)
@@ -660,29 +1132,13 @@ static int render_bucket(worker *w, int bi)
   w->nfrag = 0;
   w->st.samples += (long)(x1 - x0) * (y1 - y0) * f->ns;
 
-  if (ng > 0) memcpy(w->order, f->bucket_grids[bi], sizeof(int) * ng);
-  sort_grids(w->order, w->order + ng, ng, f);
-  for (int k = 0; k < ng; k++) {
-    grid *g = f->grids[w->order[k]];
-    /* occlusion cull: behind the opaque depth of every sampled pixel it covers? */
-    int px0 = (int)floorf(g->bound[0]) - w->sx0, px1 = (int)floorf(g->bound[1]) - w->sx0;
-    int py0 = (int)floorf(g->bound[2]) - w->sy0, py1 = (int)floorf(g->bound[3]) - w->sy0;
-    if (px0 < 0) px0 = 0;
-    if (py0 < 0) py0 = 0;
-    if (px1 >= w->sw) px1 = w->sw - 1;
-    if (py1 >= w->sh) py1 = w->sh - 1;
-    int visible = 0;
-    for (int py = py0; py <= py1 && !visible; py++)
-      for (int px = px0; px <= px1; px++)
-        if (w->pixmaxz[py * w->sw + px] > g->bound[4]) {
-          visible = 1;
-          break;
-        }
-    if (!visible) {
-      w->st.grids_culled++;
-      continue;
-    }
-    sample_grid(w, g);
+  int rc = bucket_nodes(w, bi);
+  if (rc) return rc;
+  if (f->opt.sink_only) { /* the grids went to the sink: nothing to sample */
+    pthread_mutex_lock(&f->lock);
+    f->done_buckets++;
+    pthread_mutex_unlock(&f->lock);
+    return RENDER_OK;
   }
   for (int s = 0; s < nsm; s++) composite(w, s, w->comp + (size_t)s * f->nch);
   double t1 = now();
@@ -730,12 +1186,10 @@ static int render_bucket(worker *w, int bi)
                  (size_t)w->nfrag * sizeof(float) * (FRAG_HDR + f->nvc);
   if (bytes > w->st.peak_bucket_bytes) w->st.peak_bucket_bytes = bytes;
 
-  int rc = RENDER_OK;
   if (f->dm) rc = render_dm_bucket(f->dm, x0 - cam->crop_px[0], y0 - cam->crop_px[2], ow, oh,
                                    w->out);
   w->st.t_display += now() - t2;
 
-  /* release grids no later bucket needs */
   pthread_mutex_lock(&f->lock);
   f->done_buckets++;
   if (f->opt.progress) {
@@ -743,13 +1197,6 @@ static int render_bucket(worker *w, int bi)
     if (pct / 10 > f->reported_pct / 10) {
       f->reported_pct = pct;
       render_msg(&f->opt, RENDER_INFO, "%d%% done", pct);
-    }
-  }
-  for (int k = 0; k < ng; k++) {
-    int gi = f->bucket_grids[bi][k];
-    if (--f->grids[gi]->refs == 0) {
-      grid_free(f->grids[gi]);
-      f->grids[gi] = NULL;
     }
   }
   pthread_mutex_unlock(&f->lock);
@@ -760,6 +1207,7 @@ static void *worker_main(void *arg)
 {
   worker *w = arg;
   render_frame *f = w->f;
+  if (f->have_pipe && f->pipe.thread_create) w->pt = f->pipe.thread_create(f->pipe.user);
   for (;;) {
     pthread_mutex_lock(&f->lock);
     int bi = f->error ? -1 : f->next_bucket < f->nbx * f->nby ? f->next_bucket++ : -1;
@@ -772,71 +1220,21 @@ static void *worker_main(void *arg)
       pthread_mutex_unlock(&f->lock);
     }
   }
+  if (w->pt && f->pipe.thread_destroy) f->pipe.thread_destroy(f->pipe.user, w->pt);
+  w->pt = NULL;
   return NULL;
-}
-
-/* Lists, per bucket, the grids whose bound (widened by the filter) overlaps it. */
-static int bin_grids(render_frame *f)
-{
-  const render_camera *cam = &f->cam;
-  int bw = f->opt.bucket_size[0], bh = f->opt.bucket_size[1];
-  f->nbx = (f->width + bw - 1) / bw;
-  f->nby = (f->height + bh - 1) / bh;
-  int nb = f->nbx * f->nby;
-  f->bucket_grids = calloc(nb, sizeof *f->bucket_grids);
-  f->bucket_ngrids = calloc(nb, sizeof *f->bucket_ngrids);
-  int *cap = calloc(nb, sizeof *cap);
-  if (!f->bucket_grids || !f->bucket_ngrids || !cap) {
-    free(cap);
-    return RENDER_ENOMEM;
-  }
-  float hw = f->opt.filter_width[0] / 2, hh = f->opt.filter_width[1] / 2;
-  for (int gi = 0; gi < f->ngrids; gi++) {
-    grid *g = f->grids[gi];
-    int bx0 = (int)floorf((g->bound[0] - hw - cam->crop_px[0]) / bw);
-    int bx1 = (int)floorf((g->bound[1] + hw - cam->crop_px[0]) / bw);
-    int by0 = (int)floorf((g->bound[2] - hh - cam->crop_px[2]) / bh);
-    int by1 = (int)floorf((g->bound[3] + hh - cam->crop_px[2]) / bh);
-    if (bx0 < 0) bx0 = 0;
-    if (by0 < 0) by0 = 0;
-    if (bx1 >= f->nbx) bx1 = f->nbx - 1;
-    if (by1 >= f->nby) by1 = f->nby - 1;
-    g->refs = 0;
-    for (int by = by0; by <= by1; by++)
-      for (int bx = bx0; bx <= bx1; bx++) {
-        int b = by * f->nbx + bx;
-        if (f->bucket_ngrids[b] == cap[b]) {
-          int nc = cap[b] ? 2 * cap[b] : 8;
-          int *nl = realloc(f->bucket_grids[b], sizeof(int) * nc);
-          if (!nl) {
-            free(cap);
-            return RENDER_ENOMEM;
-          }
-          f->bucket_grids[b] = nl;
-          cap[b] = nc;
-        }
-        f->bucket_grids[b][f->bucket_ngrids[b]++] = gi;
-        g->refs++;
-      }
-    if (g->refs == 0) {
-      grid_free(g);
-      f->grids[gi] = NULL;
-    }
-  }
-  free(cap);
-  return RENDER_OK;
 }
 
 int render_frame_finish(render_frame *f)
 {
   if (!f || f->finished) return RENDER_EBADARG;
   f->finished = 1;
-  if (f->opt.sink_only) return RENDER_OK; /* the grids went to the sink */
+  /* grids handed to the sink only: done; pieces still need the buckets to be diced */
+  if (f->opt.sink_only && !f->have_pipe) return RENDER_OK;
+  int rc = RENDER_OK;
   f->pixels = calloc((size_t)f->width * f->height, sizeof(float) * f->nch);
   if (!f->pixels) return RENDER_ENOMEM;
-  int rc = bin_grids(f);
-  if (rc) return rc;
-  if (!f->opt.hider_null) {
+  if (!f->opt.hider_null && !f->opt.sink_only) {
     f->dm = render_dm_open(&f->opt, &f->cam, f->nch, &rc);
     if (!f->dm) return rc;
   }
@@ -869,11 +1267,14 @@ int render_frame_finish(render_frame *f)
     f->stats.t_sample += s->t_sample;
     f->stats.t_filter += s->t_filter;
     f->stats.t_display += s->t_display;
+    f->stats.t_process += s->t_process;
+    f->stats.t_shade += s->t_shade;
     if (s->peak_bucket_bytes > f->stats.peak_bucket_bytes)
       f->stats.peak_bucket_bytes = s->peak_bucket_bytes;
     worker_free(&ws[i]);
   }
   free(ws), free(th);
+  f->stats.peak_grid_bytes = f->peak_bytes;
   rc = f->error;
   if (f->dm) {
     int rc2 = render_dm_close(f->dm);
@@ -906,15 +1307,15 @@ void render_frame_destroy(render_frame *f)
 {
   if (!f) return;
   if (f->dm) render_dm_close(f->dm);
-  for (int i = 0; i < f->ngrids; i++) grid_free(f->grids[i]);
-  free(f->grids);
-  if (f->bucket_grids)
-    for (int b = 0; b < f->nbx * f->nby; b++) free(f->bucket_grids[b]);
-  free(f->bucket_grids);
-  free(f->bucket_ngrids);
+  /* buckets never rendered (an error, or no finish) still hold their nodes; the roots of
+     rendered buckets may be gone already */
+  for (int b = f->next_bucket; b < f->nbx * f->nby; b++) drain_roots(f, b);
+  for (int b = 0; b < f->nbx * f->nby; b++) free(f->roots[b]);
+  free(f->roots), free(f->nroots), free(f->caproots);
   free(f->pixels);
   free(f->ftab);
   pthread_mutex_destroy(&f->lock);
+  pthread_cond_destroy(&f->changed);
   render_options_finish(&f->opt);
   free(f);
 }

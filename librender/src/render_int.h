@@ -55,4 +55,47 @@ int render_dm_bucket(render_dm *dm, int x0, int y0, int w, int h, const float *p
 /* Flushes and closes every display. */
 int render_dm_close(render_dm *dm);
 
+
+/* ---- pieces in buckets: how the pipeline (pipeline.c) drives the hider (hider.c) ----
+ *
+ * The pipeline files each piece of geometry with its raster bound (x0 x1 y0 y1 in pixels,
+ * z0 z1 camera depth, blur and displacement included) in every bucket the bound touches.
+ * Buckets are rendered in order by the worker threads; the first bucket that reaches a
+ * piece (and finds it not hidden behind its opaque depth) asks the pipeline to process it:
+ * split it (render_node_split: the parts are found by the other buckets through it) or
+ * dice it (render_node_dice: the grid's camera-space P).  The first bucket in which the
+ * diced grid is not hidden asks the pipeline to shade it (render_node_shaded).  Each
+ * result is computed once and shared, so the image does not depend on which thread or
+ * bucket got there first; a node is freed after the last bucket that can see it. */
+typedef struct render_node render_node;
+
+typedef struct render_pipe {
+  void *user;
+  void *(*thread_create)(void *user);          /* per worker; may return NULL */
+  void (*thread_destroy)(void *user, void *t);
+  /* Splits or dices piece (calls render_node_split or render_node_dice on n, or neither:
+     nothing of it can be seen). */
+  void (*process)(void *user, void *t, render_node *n, void *piece);
+  /* Shades the diced piece: calls render_node_shaded (or not: the grid is dropped). */
+  void (*shade)(void *user, void *t, render_node *n, void *piece);
+  /* The piece is no longer needed (shaded, culled, or the frame is destroyed). */
+  void (*release)(void *user, void *piece);
+} render_pipe;
+
+/* Installs the pipeline of a frame (before any render_frame_add_piece). */
+void render_frame_set_pipe(render_frame *f, const render_pipe *p);
+/* Files a piece with raster bound b (see above); off-screen pieces are released at once.
+   Called before render_frame_finish, from one thread. */
+int render_frame_add_piece(render_frame *f, void *piece, const float b[6]);
+/* Inside process: the parts of n, with their raster bounds (clipped to n's footprint). */
+int render_node_split(render_node *n, int nparts, void *const *parts, const float (*b)[6]);
+/* Inside process: n is diced into an nu x nv vertex grid, camera-space P (and P1 at
+   shutter close, or NULL): the hider projects it and bounds it tightly. */
+int render_node_dice(render_node *n, int nu, int nv, const float *P, const float *P1);
+/* Inside shade: the shaded grid (its P/P1 are ignored: the diced ones are kept); also
+   handed to the options' grid sink. */
+int render_node_shaded(render_node *n, const render_grid *g);
+/* Peak of the bytes held by nodes and grids, and the current figure. */
+size_t render_frame_grid_bytes(const render_frame *f, size_t *peak);
+
 #endif
