@@ -12,22 +12,30 @@ if oiio_dep.found() and is_variable('libslvm_dep') and is_variable('libri_dep')
       dependencies: [librender_dep, libri_dep, libslvm_dep, m_dep])}
 endif
 
-# Shadows end to end below the RIB front end (shadow_scene.c): depth pass through the hider
-# and the zfile plug-in, MakeShadow, a beauty pass shaded by shadowspot through the
-# material API; a golden image (looked at before it was committed).
+# Textures and shadows end to end below the RIB front end (texture_scene.c): grids made
+# there, shaded through the material API, rendered by the hider; the shadow scene's depth
+# pass goes through the zfile plug-in and MakeShadow.  Golden images (looked at before they
+# were committed); tolerance: the jittered samples are seeded by position, the same in any
+# build, so only float rounding of the shading (-O0 against -O2) may move a pixel.
 if oiio_dep.found() and is_variable('libslvm_dep') and is_variable('slc_exe') and idiff.found() and is_variable('std_shader_slo')
-  shadowspot_slo = custom_target('texture-shadowspot',
-    input: 'shadowspot.sl', output: 'shadowspot.slo',
-    command: [slc_exe, '-o', '@OUTPUT@', '@INPUT@'])
-  shadow_scene = executable('shadow_scene', 'shadow_scene.c',
+  texture_test_slo = []
+  foreach sl : ['shadowspot', 'txplane']
+    texture_test_slo += custom_target('texture-' + sl,
+      input: sl + '.sl', output: sl + '.slo',
+      command: [slc_exe, '-o', '@OUTPUT@', '@INPUT@'])
+  endforeach
+  texture_scene = executable('texture_scene', 'texture_scene.c',
     include_directories: render_test_inc,
     dependencies: [librender_dep, libri_dep, libslvm_dep, m_dep])
-  test('librender-texture-shadow-scene', python3,
-    args: [golden_py, 'image', files('images/shadow-scene.tif'),
-      meson.current_build_dir() / 'shadow-scene.tif', '--fail', '0.02', '--failpercent', '0.5',
-      '--', shadow_scene, meson.current_build_dir() / 'shadow-scene.tif',
-      meson.current_build_dir(), meson.project_build_root() / 'plugins' / 'display'],
-    depends: [shadowspot_slo, std_shader_slo['matte'], std_shader_slo['ambientlight'],
-      display_plugins['zfile']],
-    suite: ['librender', 'librender-texture'], timeout: 60)
+  foreach scene : ['shadow', 'plane']
+    test('librender-texture-scene-' + scene, python3,
+      args: [golden_py, 'image', files('images/' + scene + '-scene.tif'),
+        meson.current_build_dir() / scene + '-scene.tif', '--fail', '0.02',
+        '--failpercent', '0.5',
+        '--', texture_scene, scene, meson.current_build_dir() / scene + '-scene.tif',
+        meson.current_build_dir(), meson.project_build_root() / 'plugins' / 'display'],
+      depends: texture_test_slo + [std_shader_slo['matte'], std_shader_slo['ambientlight'],
+        std_shader_slo['distantlight'], display_plugins['zfile']],
+      suite: ['librender', 'librender-texture'], timeout: 60)
+  endforeach
 endif

@@ -1,14 +1,19 @@
-/* shadow_scene.c — shadows end to end below the RIB front end: a depth pass rendered by the
- * hider from a spot light into the "zfile" display (the plug-in, with the display manager's
- * NP / Nl), MakeShadow, then a beauty pass whose grids are shaded by shadowspot through the
- * material API (shade.c -> texture.c's percentage-closer lookups) and rendered by the hider.
+/* texture_scene.c — textures and shadows end to end below the RIB front end: grids made
+ * here, shaded through the material API (shade.c -> texture.c), rendered by the hider to
+ * the displays.  Two scenes:
  *
- *   shadow_scene OUT.tif DIR DISPLAY_DIR
+ *   texture_scene shadow OUT.tif DIR DISPLAY_DIR
+ *     a depth pass from a spot light into the "zfile" display (the plug-in, with the
+ *     display manager's NP / Nl), MakeShadow, then a beauty pass lit by shadowspot.  World:
+ *     two spheres before a backdrop (z = 3); the light at (0, 0, -5) looks down +z; the
+ *     camera sits at (0.8, 0.6, -6), looking down +z too, so each shadow shows beside its
+ *     sphere.
+ *   texture_scene plane OUT.tif DIR DISPLAY_DIR
+ *     MakeTexture of a checker (periodic; a red block at s, t = 0) and a floor to the
+ *     horizon shaded by txplane (texture(name, s, t), s = x / 2, t = z / 2): the checks
+ *     repeat, and far away the MIP levels filter them to their mean instead of aliasing.
  *
- * DIR holds shadowspot.slo and receives spot.z and spot.shd; DISPLAY_DIR holds d_zfile.so.
- * World: two spheres in front of a backdrop (z = 3); the spot light at (0, 0, -5) looks down
- * +z; the camera sits at (0.8, 0.6, -6), looking down +z too, so each shadow shows beside its
- * sphere.
+ * DIR holds the test shaders (shadowspot.slo, txplane.slo) and receives the maps.
  */
 #include "shade.h"
 
@@ -114,7 +119,7 @@ static void to_hider(const render_shade_grid *s, float *aos, render_grid *g)
 static void on_msg(void *user, int severity, const char *message)
 {
   int *bad = user;
-  fprintf(stderr, "shadow_scene: %s\n", message);
+  fprintf(stderr, "texture_scene: %s\n", message);
   if (severity >= RENDER_WARNING) ++*bad;
 }
 
@@ -125,12 +130,8 @@ static void translation(float m[4][4], const double t[3])
   for (int q = 0; q < 3; q++) m[3][q] = (float)t[q];
 }
 
-int main(int argc, char **argv)
+static int shadow_scene(char **argv)
 {
-  if (argc != 4) {
-    fprintf(stderr, "usage: shadow_scene OUT.tif DIR DISPLAY_DIR\n");
-    return 2;
-  }
   int bad = 0;
   char zpath[4096], shd[4096];
   snprintf(zpath, sizeof zpath, "%s/spot.z", argv[2]);
@@ -237,4 +238,119 @@ int main(int argc, char **argv)
   render_textures_destroy(tex);
   render_options_finish(&opt);
   return bad ? 1 : 0;
+}
+
+/* The floor y = -1 from z = 1 to 200, its grid spread as the view spreads it (x within
+   the frustum, z geometric) so micropolygons are about the same size on screen. */
+static int floor_grid(surf *s)
+{
+  enum { NU = 96, NV = 160 };
+  if (surf_init(s, NU, NV)) return -1;
+  const double z0 = 1, z1 = 200, lr = log(z1 / z0), k = 0.8;
+  static const float white[3] = {1, 1, 1};
+  static const double none[3] = {0, 0, 0}, up[3] = {0, 1, 0};
+  for (int j = 0; j < NV; j++)
+    for (int i = 0; i < NU; i++) {
+      double u = (double)i / (NU - 1), v = (double)j / (NV - 1), z = z0 * exp(v * lr);
+      double x = (2 * u - 1) * k * z;
+      double p[3] = {x, -1, z}, du[3] = {2 * k * z, 0, 0}, dv[3] = {x * lr, 0, z * lr};
+      put(&s->g, j * NU + i, p, up, du, dv, u, v, white, none);
+      s->g.s[j * NU + i] = (float)(x / 2);
+      s->g.t[j * NU + i] = (float)(z / 2);
+    }
+  return 0;
+}
+
+static int plane_scene(char **argv)
+{
+  int bad = 0;
+  char pic[4096], tx[4096];
+  snprintf(pic, sizeof pic, "%s/checker.ppm", argv[2]);
+  snprintf(tx, sizeof tx, "%s/checker.tex", argv[2]);
+  /* 128 x 128, 8 x 8 checks of yellow and blue, a red block over the first check */
+  enum { R = 128 };
+  FILE *fp = fopen(pic, "wb");
+  if (!fp) return 1;
+  fprintf(fp, "P6\n%d %d\n255\n", R, R);
+  for (int j = 0; j < R; j++)
+    for (int i = 0; i < R; i++) {
+      int red = i < 12 && j < 12, even = (i / 16 + j / 16) % 2 == 0;
+      unsigned char c[3] = {230, 215, 70};
+      if (!even) c[0] = 40, c[1] = 80, c[2] = 180;
+      if (red) c[0] = 220, c[1] = 30, c[2] = 30;
+      fwrite(c, 1, 3, fp);
+    }
+  fclose(fp);
+
+  render_options opt;
+  render_options_init(&opt);
+  opt.xres = 320, opt.yres = 240;
+  opt.projection = RENDER_PROJ_PERSPECTIVE;
+  opt.fov = 50;
+  /* the window shifted down: the horizon a quarter from the top */
+  opt.screen_set = 1;
+  opt.screen[0] = -4.0f / 3, opt.screen[1] = 4.0f / 3, opt.screen[2] = -1.5f, opt.screen[3] = 0.5f;
+  opt.near_clip = 0.1f, opt.far_clip = 1000;
+  opt.xsamples = opt.ysamples = 3;
+  opt.error = on_msg, opt.error_user = &bad;
+  if (render_options_display(&opt, argv[1], "file", "rgba", 0, NULL)) return 1;
+  render_camera cam;
+  if (render_camera_init(&cam, &opt)) return 1;
+  render_textures *tex = render_textures_create(&opt);
+  if (!tex) return 1;
+  render_textures_camera(tex, (const double(*)[4])cam.world_to_camera);
+  ri_arg ma[7] = {{1, 0, 0, pic, 0, 0, 0}, {1, 0, 0, tx, 0, 0, 0},
+                  {1, 0, 0, "periodic", 0, 0, 0}, {1, 0, 0, "periodic", 0, 0, 0},
+                  {1, 0, 0, "gaussian", 0, 0, 0}, {1, 2, 0, 0, 0, 0, 0}, {1, 2, 0, 0, 0, 0, 0}};
+  ri_call mc;
+  memset(&mc, 0, sizeof mc);
+  mc.req = GOBO_REQ_MakeTexture, mc.info = &ri_requests[GOBO_REQ_MakeTexture];
+  mc.nargs = 7, mc.args = ma, mc.nkeys = 1;
+  if (render_make(tex, &mc)) bad++;
+
+  render_shaders *sh = render_shaders_create(argv[2], &opt);
+  render_shade_thread *t = sh ? render_shade_thread_create(sh) : NULL;
+  if (!t) return 1;
+  render_shaders_textures(sh, tex);
+  RiBegin("/dev/null");
+  RiWorldBegin();
+  RtFloat amb = 0.35f, dist = 0.8f;
+  RtPoint from = {1, 4, 1}, to = {0, 0, 0};
+  RtString map = tx;
+  RiLightSource("ambientlight", "intensity", &amb, RI_NULL);
+  RiLightSource("distantlight", "intensity", &dist, "from", from, "to", to, RI_NULL);
+  RiDeclare("texturename", "uniform string");
+  RiSurface("txplane", "texturename", &map, RI_NULL);
+  ri_state *st = ri_state_current();
+  render_material *m = render_material_get(sh, st, &cam);
+  render_frame *f = render_frame_create(&opt);
+  surf s;
+  if (!m || !f || floor_grid(&s)) return 1;
+  if (render_material_shade(m, t, &s.g)) bad++;
+  render_grid g;
+  float *aos = malloc(sizeof(float) * 9 * (size_t)s.g.n);
+  if (!aos) return 1;
+  to_hider(&s.g, aos, &g);
+  render_frame_add_grid(f, &g);
+  free(aos);
+  free(s.buf);
+  ri_state_unref(st);
+  RiWorldEnd();
+  RiEnd();
+  if (render_frame_finish(f)) bad++;
+  render_frame_destroy(f);
+  render_shade_thread_destroy(t);
+  render_shaders_destroy(sh);
+  render_textures_destroy(tex);
+  render_options_finish(&opt);
+  return bad ? 1 : 0;
+}
+
+int main(int argc, char **argv)
+{
+  if (argc != 5 || (strcmp(argv[1], "shadow") && strcmp(argv[1], "plane"))) {
+    fprintf(stderr, "usage: texture_scene shadow|plane OUT.tif DIR DISPLAY_DIR\n");
+    return 2;
+  }
+  return !strcmp(argv[1], "shadow") ? shadow_scene(argv + 1) : plane_scene(argv + 1);
 }
