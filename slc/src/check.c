@@ -471,6 +471,210 @@ static slc_var *lookup_var(checker *k, slc_node *e)
     return NULL;
 }
 
+/* ---- uniform instances of user functions ----
+   A function is inlined at each call, so `uniform float a = tri_area(p1, p2,
+   p3)` with uniform arguments is a uniform value when nothing in the body
+   varies by itself (PSshapes.h, which PRMan compiles).  capable(f) decides
+   it once per function: its formals taken uniform (unless declared varying),
+   its locals uniform until a varying value or a varying condition reaches
+   them (iterated to a fixed point); every return must then be uniform.  The
+   locals' outcome (hyp_varying) tells gen.c which registers such an
+   instance gets.  Output formals, writes to outer variables and the light
+   loops make a function incapable (conservative, not needed so far). */
+static int capable(checker *k, slc_func *f);
+
+static int hyp_var(const slc_var *v)
+{
+    while (v->outer)
+        v = v->outer;
+    if (v->is_global)
+        return slvm_global_varying(v->global_id);
+    return v->hyp_varying;
+}
+
+typedef struct hyp {
+    checker *k;
+    slc_func *f;
+    int changed;         /* a local turned varying this pass */
+    int bad;             /* the function cannot give a uniform result */
+} hyp;
+
+static int hyp_expr(hyp *h, slc_node *e, int ctl);
+
+static void hyp_assign(hyp *h, slc_node *lhs, int vary)
+{
+    slc_var *v = lhs && lhs->kind == N_INDEX ? lhs->a->var : lhs ? lhs->var : NULL;
+    if (!v || v->outer || v->is_global || v->is_param || v->owner != h->f) {
+        h->bad = 1;      /* a formal, an extern, a global: not a local of f */
+        return;
+    }
+    if (vary && !v->hyp_varying) {
+        if (v->storage == 1) {
+            h->bad = 1;
+            return;
+        }
+        v->hyp_varying = 1;
+        h->changed = 1;
+    }
+}
+
+static int hyp_expr(hyp *h, slc_node *e, int ctl)
+{
+    if (!e)
+        return 0;
+    int v = 0;
+    switch (e->kind) {
+    case N_NUM:
+    case N_STR:
+        return 0;
+    case N_VAR:
+        return e->var ? hyp_var(e->var) : 1;
+    case N_INDEX:
+        return hyp_expr(h, e->a, ctl) | hyp_expr(h, e->b, ctl);
+    case N_CALL:
+        for (slc_node *a = e->list; a; a = a->next)
+            v |= hyp_expr(h, a, ctl);
+        if (e->c)
+            v |= hyp_expr(h, e->c, ctl);
+        if (e->callee) {
+            for (slc_var *p = e->callee->params; p; p = p->next)
+                if (p->is_output)
+                    h->bad = 1;
+            if (e->callee->ret_storage == 2 || (!v && capable(h->k, e->callee) != 1))
+                v = 1;
+            return e->callee->ret_storage == 1 ? 0 : v;
+        }
+        if (e->builtin >= 0) {
+            unsigned fl = h->k->bt->rows[e->builtin].flags;
+            const slvm_proto *p = &h->k->bt->rows[e->builtin].proto;
+            for (int i = 0; i < p->nargs; i++)
+                if (p->args[i].is_output)
+                    h->bad = 1;
+            if (fl & (SLVM_BIF_VARYING | SLVM_BIF_DERIV | SLVM_BIF_LIGHTS | SLVM_BIF_CONTEXT | SLVM_BIF_HOST))
+                v = 1;
+            return v;
+        }
+        return 1;        /* DSO */
+    case N_ASSIGN: {
+        v = hyp_expr(h, e->b, ctl);
+        if (e->op != OP_NONE)
+            v |= hyp_expr(h, e->a, ctl);
+        hyp_assign(h, e->a, v || ctl);
+        if (e->a->kind == N_INDEX)
+            hyp_assign(h, e->a, hyp_expr(h, e->a->b, ctl));
+        return v;
+    }
+    case N_TRIPLE:
+    case N_MATRIX:
+        for (slc_node *a = e->list; a; a = a->next)
+            v |= hyp_expr(h, a, ctl);
+        return v;
+    default:             /* N_CAST N_NEG N_NOT N_BIN N_AND N_OR N_COND */
+        return hyp_expr(h, e->a, ctl) | hyp_expr(h, e->b, ctl) | hyp_expr(h, e->c, ctl);
+    }
+}
+
+static void hyp_stmt(hyp *h, slc_node *s, int ctl)
+{
+    for (; s && !h->bad; s = s->next) {
+        switch (s->kind) {
+        case N_BLOCK:
+            hyp_stmt(h, s->list, ctl);
+            break;
+        case N_DECL:
+            for (slc_var *v = s->vars; v; v = v->next) {
+                if (v->is_extern)
+                    continue;
+                int vary = ctl || v->storage == 2;
+                vary |= hyp_expr(h, v->init, ctl);
+                for (slc_node *x = v->init_list; x; x = x->next)
+                    vary |= hyp_expr(h, x, ctl);
+                if (vary && !v->hyp_varying) {
+                    if (v->storage == 1)
+                        h->bad = 1;
+                    v->hyp_varying = 1;
+                    h->changed = 1;
+                }
+            }
+            break;
+        case N_EXPR:
+            hyp_expr(h, s->a, ctl);
+            break;
+        case N_IF: {
+            int c = ctl | hyp_expr(h, s->a, ctl);
+            slc_node *b = s->b, *el = s->c;
+            if (b) {
+                slc_node *nx = b->next;
+                b->next = NULL;   /* one statement: hyp_stmt walks lists */
+                hyp_stmt(h, b, c);
+                b->next = nx;
+            }
+            if (el) {
+                slc_node *nx = el->next;
+                el->next = NULL;
+                hyp_stmt(h, el, c);
+                el->next = nx;
+            }
+            break;
+        }
+        case N_WHILE:
+        case N_FOR: {
+            hyp_expr(h, s->a, ctl);
+            int c = ctl | hyp_expr(h, s->b, ctl);
+            if (s->d) {
+                slc_node *nx = s->d->next;
+                s->d->next = NULL;
+                hyp_stmt(h, s->d, c);
+                s->d->next = nx;
+            }
+            hyp_expr(h, s->c, c);
+            break;
+        }
+        case N_RETURN:
+            if (ctl || hyp_expr(h, s->a, ctl))
+                h->bad = 1;
+            break;
+        case N_BREAK:
+        case N_CONTINUE:
+            if (ctl)
+                h->bad = 1;
+            break;
+        case N_EMPTY:
+        case N_FUNCDEF:
+            break;
+        default:         /* illuminance, illuminate, solar, gather */
+            h->bad = 1;
+            break;
+        }
+    }
+}
+
+static int capable(checker *k, slc_func *f)
+{
+    if (f->uniform_capable)
+        return f->uniform_capable == 3 ? 2 : f->uniform_capable;
+    if (f->ret == TY_VOID || f->ret_storage == 2 || !f->body) {
+        f->uniform_capable = 2;
+        return 2;
+    }
+    f->uniform_capable = 3;
+    hyp h = {k, f, 0, 0};
+    for (slc_var *p = f->params; p; p = p->next) {
+        if (p->is_output)
+            h.bad = 1;
+        p->hyp_varying = p->storage == 2;
+    }
+    /* locals start uniform; a pass makes more of them varying until none changes */
+    for (int pass = 0; pass < 64 && !h.bad; pass++) {
+        h.changed = 0;
+        hyp_stmt(&h, f->body->list, 0);
+        if (!h.changed)
+            break;
+    }
+    f->uniform_capable = h.bad || h.changed ? 2 : 1;
+    return f->uniform_capable;
+}
+
 /* 1 when e is varying only through CONTEXT builtins (random) whose arguments
    are uniform; then marks those calls uniform and the path to them: a value
    stored into a uniform variable takes one random number per grid (Aqsis's
@@ -481,7 +685,22 @@ static int soften(checker *k, slc_node *e, int apply)
         return 1;
     switch (e->kind) {
     case N_CALL:
-        if (e->builtin < 0 || e->callee || !(k->bt->rows[e->builtin].flags & SLVM_BIF_CONTEXT))
+        if (e->callee) {   /* a uniform instance of a user function */
+            if (e->callee->ret_storage == 2 || capable(k, e->callee) != 1)
+                return 0;
+            for (slc_var *p = e->callee->params; p; p = p->next)
+                if (p->is_output)
+                    return 0;
+            for (slc_node *a = e->list; a; a = a->next)
+                if (!soften(k, a, apply))
+                    return 0;
+            if (apply) {
+                e->forced_uniform = 1;
+                e->varying = 0;
+            }
+            return 1;
+        }
+        if (e->builtin < 0 || !(k->bt->rows[e->builtin].flags & SLVM_BIF_CONTEXT))
             return 0;
         for (slc_node *a = e->list; a; a = a->next)
             if (a->varying)

@@ -37,6 +37,7 @@ typedef struct fnctx {
     int wrapped;          /* body is a LOOP entry: return = BREAKV */
     int entries;          /* LOOP entries open when the body started (inside the wrap) */
     int nloops;           /* loops open at the call (break cannot cross) */
+    int uniform_inst;     /* a uniform instance (check.c capable()): locals take hyp_varying */
 } fnctx;
 
 typedef struct gen {
@@ -823,6 +824,8 @@ static void declare_local(gen *g, slc_var *v)
     int varying = v->varying;
     if (v->uniform_ok && g->opt > 0)
         varying = 0;
+    if (g->nfns > 0 && g->fns[g->nfns - 1].uniform_inst && v->owner == g->fns[g->nfns - 1].fn)
+        varying = v->hyp_varying;
     int arr = v->arrlen > 0 ? v->arrlen : 0;
     uint32_t r = slo_reg(g->b, (slvm_type)v->type, varying, arr, v->name);
     note(g, r, v->type, varying, arr);
@@ -1210,8 +1213,9 @@ static uint32_t gen_user_call(gen *g, slc_node *e)
     F->fn = f;
     F->nloops = g->nloops;
     F->ret = NONE;
+    F->uniform_inst = e->forced_uniform && !anyvary;
     if (f->ret != TY_VOID) {
-        int v = f->ret_storage == 1 ? 0 : (f->ret_storage == 2 || f->ret_varying || anyvary);
+        int v = f->ret_storage == 1 || F->uniform_inst ? 0 : (f->ret_storage == 2 || f->ret_varying || anyvary);
         F->ret = tmp(g, f->ret, v);
     }
     F->wrapped = !simple_body(f->body);

@@ -183,7 +183,8 @@ static int is_texture_name(const char *n)
 static int call_base(const ud *u, const slc_node *e)
 {
     if (e->callee)
-        return e->callee->ret_storage == 1 ? 0 : (e->callee->ret_storage == 2 || e->callee->ret_varying);
+        return e->callee->ret_storage == 1 || e->forced_uniform ? 0
+                                                                : (e->callee->ret_storage == 2 || e->callee->ret_varying);
     if (e->builtin >= 0) {
         unsigned f = u->bt->rows[e->builtin].flags;
         if (f & (SLVM_BIF_VARYING | SLVM_BIF_DERIV | SLVM_BIF_LIGHTS))

@@ -114,6 +114,7 @@ struct slc_var {
     int reg;             /* gen: register */
     int assigned, read;  /* uses seen by check */
     int vdepth;          /* check: varying conditions around its declaration */
+    int hyp_varying;     /* check: varying in a call of its function with uniform arguments */
     slc_var *outer;      /* extern: the variable it names */
     int uniform_ok;      /* opt.c: never varying, may live in a uniform register */
     int single_assign;   /* opt.c: a function local written only by its initialiser */
@@ -164,6 +165,7 @@ struct slc_func {
     int has_return;
     int warned_returns;
     int ret_varying;
+    int uniform_capable; /* check: 0 unknown, 1 uniform result from uniform arguments, 2 not, 3 deciding */
     slc_pos uses_illuminate;  /* first illuminate/solar inside (file NULL: none) */
     const char *illuminate_word;
     slc_pos uses_illuminance;

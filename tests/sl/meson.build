@@ -48,7 +48,7 @@ sl_tests = {
     'shader_type_typo', 'solar_in_surface', 'string_arithmetic', 'syntax_bad_character',
     'syntax_else_without_if', 'syntax_increment', 'syntax_missing_brace_eof',
     'syntax_missing_rparen', 'syntax_missing_semicolon', 'syntax_percent',
-    'texture_name_not_string', 'uniform_in_varying_if', 'uniform_in_varying_if_in_loop', 'unknown_function',
+    'texture_name_not_string', 'uniform_function_varying_body', 'uniform_in_varying_if', 'uniform_in_varying_if_in_loop', 'unknown_function',
     'unknown_function_dso', 'unknown_type', 'unknown_type_int', 'unknown_variable',
     'unknown_variable_case', 'unknown_variable_once', 'unknown_variable_scope',
     'unterminated_comment', 'unterminated_if', 'unterminated_string', 'varying_to_uniform',
@@ -86,7 +86,7 @@ sl_tests = {
     'std_background', 'std_bumpy_nomap', 'std_constant', 'std_depthcue', 'std_fog',
     'std_fog_distance', 'std_lights_centre', 'std_matte_plane', 'std_metal_centre',
     'std_paintedplastic_centre', 'std_plastic_centre', 'std_shinymetal_centre', 'ternary_chain',
-    'triples', 'turbulence8', 'uniform_control', 'uniform_counter_varying_loop', 'user_shadows_builtin', 'varying_strings_arrays',
+    'triples', 'turbulence8', 'uniform_control', 'uniform_counter_varying_loop', 'uniform_function_instance', 'user_shadows_builtin', 'varying_strings_arrays',
   ],
   'seed': [
     'ambientlight', 'brick', 'brick_noise', 'checker', 'dent', 'diffuse', 'distantlight', 'fog',
