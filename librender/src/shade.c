@@ -179,6 +179,7 @@ typedef struct shinst {
   slo_kind kind;
   double to_cam[4][4];    /* its "shader" space -> camera */
   uint32_t reads, writes; /* slvm_shader_globals_read / _written */
+  int reported;           /* run-time errors reported (once per instance), under s->lock */
 } shinst;
 
 struct render_material {
@@ -191,7 +192,6 @@ struct render_material {
   double obj_to_cam[4][4]; /* the snapshot's CTM x world-to-camera */
   float dbound;           /* Attribute "displacementbound" "sphere" (its own space) */
   const char *dbound_space; /* its "coordinatesystem" (points into the snapshot) */
-  int reported;           /* run-time errors reported (once), under s->lock */
 };
 
 /* The frame's imager (RiImager). */
@@ -520,11 +520,8 @@ static int takes_param(const shinst *si, const char *name)
 int render_material_var(const render_material *m, const char *name)
 {
   if (!m || !name) return 0;
-  if (takes_param(m->surf, name) || takes_param(m->disp, name) || takes_param(m->atmo, name))
-    return 1;
-  for (int i = 0; i < m->nlights; i++)
-    if (takes_param(m->lights[i], name)) return 1;
-  return 0;
+  /* lights keep their own parameters: primitive variables do not reach them (Prman) */
+  return takes_param(m->surf, name) || takes_param(m->disp, name) || takes_param(m->atmo, name);
 }
 
 int render_material_displaces(const render_material *m)
@@ -649,13 +646,14 @@ static float *scratch(render_shade_thread *t, size_t n)
   return t->scratch;
 }
 
-static void report(render_material *m, const char *what, const char *err)
+/* A run-time error of instance si, reported once (10,000 primitives sharing a broken
+   shader give one message). */
+static void report(render_shaders *s, shinst *si, const char *what, const char *err)
 {
-  render_shaders *s = m->s;
   pthread_mutex_lock(&s->lock);
-  int first = !m->reported++;
+  int first = !si->reported++;
   pthread_mutex_unlock(&s->lock);
-  if (first) render_msg(s->opt, RENDER_WARNING, "%s: %s", what, err);
+  if (first) render_msg(s->opt, RENDER_WARNING, "%s \"%s\": %s", what, si->rs->name, err);
 }
 
 /* ---- host callbacks (user: the slot of the exec) ---- */
@@ -694,7 +692,7 @@ static int host_light_run(void *user, int index, slvm_light_grid *lg)
   slvm_exec_bind(ex, SLVM_G_NCOMPS, &t->ncomps, 0);
   char err[256];
   if (slvm_light_run(ex, lg, err, sizeof err) != 0) {
-    report(m, "light shader", err);
+    report(t->s, m->lights[index], "light shader", err);
     return -1;
   }
   lg->handle = ex; /* lightsource() reads its parameters back */
@@ -981,20 +979,20 @@ static void bind_pvs(slvm_exec *ex, const shinst *si, const render_shade_grid *g
   }
 }
 
-static int run(render_shade_thread *t, const shinst *si, render_shade_grid *g, slvm_exec **out,
+static int run(render_shade_thread *t, shinst *si, render_shade_grid *g, slvm_exec **out,
                const char *what)
 {
   slvm_exec *ex = exec_for(t, si, g->nu, g->nv);
   if (out) *out = ex;
   if (!ex) {
-    report(t->m, what, "out of memory");
+    report(t->s, si, what, "out of memory");
     return -1;
   }
   bind_globals(t, ex, si, g);
   bind_pvs(ex, si, g, 1);
   int rc = slvm_exec_run(ex, NULL);
   bind_pvs(ex, si, g, 0);
-  if (rc) report(t->m, what, slvm_exec_error(ex));
+  if (rc) report(t->s, si, what, slvm_exec_error(ex));
   return rc ? -1 : 0;
 }
 

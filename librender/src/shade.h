@@ -88,7 +88,8 @@ render_material *render_material_get(render_shaders *s, const ri_state *st,
 /* The globals to fill: bits 1u << SLVM_G_* (slvm/slo.h).  Only what a shader reads (and
    what the headlight or the lights need), so a matte sphere gets no s, t, u, v. */
 uint32_t render_material_needs(const render_material *m);
-/* 1 when some shader of m takes a parameter called name (a primitive variable to bind). */
+/* 1 when m's surface, displacement or atmosphere takes a parameter called name (a
+   primitive variable to interpolate and bind; lights keep their own values). */
 int render_material_var(const render_material *m, const char *name);
 /* 1 when m has a displacement shader that loads. */
 int render_material_displaces(const render_material *m);

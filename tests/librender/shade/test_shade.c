@@ -160,11 +160,15 @@ static void test_needs_and_cache(void **state)
   fixture f;
   fx_init(&f);
   RiAttributeBegin();
+  RiLightSource("pointlight", RI_NULL);
   RiSurface("matte", RI_NULL);
   ri_state *st = ri_state_current();
   render_material *m = render_material_get(f.s, st, &f.cam);
   assert_non_null(m);
   assert_ptr_equal(m, render_material_get(f.s, st, &f.cam));
+  /* primitive variables bind to the surface's parameters, not the lights' */
+  assert_int_equal(1, render_material_var(m, "Kd"));
+  assert_int_equal(0, render_material_var(m, "intensity"));
   uint32_t need = render_material_needs(m);
   uint32_t want = 1u << SLVM_G_P | 1u << SLVM_G_NG | 1u << SLVM_G_N | 1u << SLVM_G_I |
                   1u << SLVM_G_CS | 1u << SLVM_G_OS;
@@ -739,8 +743,16 @@ static void test_errors(void **state)
   tg_init(&tg, 3, 3);
   assert_int_equal(-1, render_material_shade(m, t, &tg.g));
   check_headlight(&tg.g);
+  RiAttributeBegin();
+  RiTranslate(1, 0, 0); /* another snapshot, the same Surface call */
+  ri_state *st2 = ri_state_current();
+  render_material *m2 = render_material_get(f.s, st2, &f.cam);
+  assert_ptr_not_equal(m, m2);
+  assert_int_equal(-1, render_material_shade(m2, t, &tg.g));
+  RiAttributeEnd();
+  ri_state_unref(st2);
   assert_int_equal(-1, render_material_shade(m, t, &tg.g));
-  assert_int_equal(2, nwarn); /* the run-time error, once */
+  assert_int_equal(2, nwarn); /* the run-time error, once for the instance */
   assert_non_null(strstr(lastmsg, "t_fail"));
   tg_finish(&tg);
   render_shade_thread_destroy(t);
