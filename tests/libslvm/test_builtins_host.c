@@ -285,6 +285,161 @@ static void test_matrix_cast_perspective(void **state)
     slvm_shader_destroy(sh);
 }
 
+/* ---- the lookups the host answers: a fake host whose answers are known ---- */
+
+/* texture: the mean of the four corners' s, plus 100 blur, plus 10 per channel */
+static int tex_cb(void *user, const char *name, int nchan, const slvm_texopts *o, int n,
+                  const unsigned char *mask, const float *const st[8], float *out)
+{
+    (void)user;
+    (void)mask;
+    if (strcmp(name, "m.tx") != 0)
+        return -1;
+    for (int c = 0; c < nchan; c++)
+        for (int i = 0; i < n; i++)
+            out[c * n + i] = (st[0][i] + st[2][i] + st[4][i] + st[6][i]) / 4 + 100 * o->sblur +
+                             10 * (float)(o->first_channel + c);
+    return 0;
+}
+
+/* environment: x of the first direction; shadow: 0.25 where P.x > 5 */
+static int env_cb(void *user, const char *name, int nchan, const slvm_texopts *o, int n,
+                  const unsigned char *mask, const float *const dir[4], float *out)
+{
+    (void)user, (void)name, (void)o, (void)mask;
+    for (int c = 0; c < nchan; c++)
+        for (int i = 0; i < n; i++)
+            out[c * n + i] = dir[0][i];
+    return 0;
+}
+
+static int shadow_cb(void *user, const char *name, const slvm_texopts *o, int n,
+                     const unsigned char *mask, const float *const Pk[4], float *out)
+{
+    (void)user, (void)name, (void)o, (void)mask;
+    for (int i = 0; i < n; i++)
+        out[i] = Pk[0][i] > 5 ? 0.25f : 0.0f;
+    return 0;
+}
+
+static int texinfo_cb(void *user, const char *name, const char *data, slvm_type type, int count,
+                      float *f, const char **str)
+{
+    (void)user, (void)str;
+    if (strcmp(name, "m.tx") || strcmp(data, "resolution") || type != SLVM_T_FLOAT || count != 2)
+        return 0;
+    f[0] = 512, f[1] = 256;
+    return 1;
+}
+
+/* attribute "user:k" = 7, option "limits:n" = 3, rendererinfo "renderer" = "fake" */
+static int attr_cb(void *user, const char *name, slvm_type type, int count, float *f, const char **str)
+{
+    (void)user, (void)str;
+    if (strcmp(name, "user:k") || type != SLVM_T_FLOAT || count != 1)
+        return 0;
+    f[0] = 7;
+    return 1;
+}
+
+static int option_cb(void *user, const char *name, slvm_type type, int count, float *f, const char **str)
+{
+    (void)user, (void)str;
+    if (strcmp(name, "limits:n") || type != SLVM_T_FLOAT || count != 1)
+        return 0;
+    f[0] = 3;
+    return 1;
+}
+
+static int rinfo_cb(void *user, const char *name, slvm_type type, int count, float *f, const char **str)
+{
+    (void)user, (void)f;
+    if (strcmp(name, "renderer") || type != SLVM_T_STRING || count != 1)
+        return 0;
+    str[0] = "fake";
+    return 1;
+}
+
+/* messages: surface("Kd") = 0.5, incident("density") = 2, others unknown */
+static int message_cb(void *user, const char *which, void *light, const char *param, slvm_type type,
+                      int count, int n, const unsigned char *mask, float *f, const char **str, int *varying)
+{
+    (void)user, (void)light, (void)count, (void)n, (void)mask, (void)str;
+    if (type != SLVM_T_FLOAT)
+        return 0;
+    *varying = 0;
+    if (!strcmp(which, "surface") && !strcmp(param, "Kd")) {
+        f[0] = 0.5f;
+        return 1;
+    }
+    if (!strcmp(which, "incident") && !strcmp(param, "density")) {
+        f[0] = 2;
+        return 1;
+    }
+    return 0;
+}
+
+static void test_host_lookups(void **state)
+{
+    (void)state;
+    const char *src =
+        "surface t() {\n"
+        "  float a = texture(\"m.tx\", 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, \"blur\", 0.01);\n"
+        "  float b = float texture(\"m.tx\"[2], 0.1, 0, 0.3, 0, 0.5, 0, 0.7, 0);\n"
+        "  float c = float texture(\"none.tx\", 0.1, 0, 0.3, 0, 0.5, 0, 0.7, 0);\n"
+        "  float e = float environment(\"env\", vector(0.75, 0, 0));\n"
+        "  float sh = shadow(\"sm\", P);\n"
+        "  float res[2]; float ok = textureinfo(\"m.tx\", \"resolution\", res);\n"
+        "  float bad = 9; float okbad = textureinfo(\"m.tx\", \"nosuch\", bad);\n"
+        "  float k = 0, nk = 0, lim = 0, kd = 0, dens = 0, none = -1; string r = \"\";\n"
+        "  float oka = attribute(\"user:k\", k), okn = attribute(\"user:nope\", nk);\n"
+        "  float oko = option(\"limits:n\", lim), okr = rendererinfo(\"renderer\", r);\n"
+        "  float oks = surface(\"Kd\", kd), oki = incident(\"density\", dens);\n"
+        "  float okx = opposite(\"density\", none) + atmosphere(\"x\", none) + displacement(\"x\", none);\n"
+        "  float name = shadername() == \"t\" ? 1 : 0;\n"
+        "  Ci = color(a + 1000 * b, c + 10 * e + 100 * sh, res[0] + res[1] / 1000 + ok / 10 + okbad + bad / 100);\n"
+        "  Oi = color(k + 10 * lim + 100 * oka + 1000 * okn + nk,\n"
+        "             kd + 10 * dens + 100 * (oks + oki + oko + okr) + 1000 * okx,\n"
+        "             (r == \"fake\" ? 1 : 0) + 10 * name + 100 * none); }";
+    slvm_shader *sh = compile_src(src);
+    slvm_instance *inst = slvm_instance_create(sh);
+    slvm_host host;
+    memset(&host, 0, sizeof host);
+    host.texture = tex_cb;
+    host.environment = env_cb;
+    host.shadow = shadow_cb;
+    host.textureinfo = texinfo_cb;
+    host.attribute = attr_cb;
+    host.option = option_cb;
+    host.rendererinfo = rinfo_cb;
+    host.message = message_cb;
+    float p[3 * NPTS], ci[3 * NPTS], oi[3 * NPTS];
+    for (int k = 0; k < NPTS; k++)
+        for (int c = 0; c < 3; c++)
+            p[c * NPTS + k] = c == 0 ? (float)k : 0.0f;
+    slvm_exec *ex = slvm_exec_create(inst, &host, NU, NV);
+    assert_non_null(ex);
+    slvm_exec_bind(ex, SLVM_G_P, p, 1);
+    slvm_exec_bind(ex, SLVM_G_CI, ci, 1);
+    slvm_exec_bind(ex, SLVM_G_OI, oi, 1);
+    if (slvm_exec_run(ex, NULL))
+        fail_msg("run: %s", slvm_exec_error(ex));
+    for (int k = 0; k < NPTS; k++) {
+        /* a: corners' mean 0.4 + blur 0.01 * 100; b: channel 2 -> 0.4 + 20 */
+        assert_float_equal(ci[k], 1.4f + 1000 * 20.4f, 2e-2);
+        /* c: unknown texture -> 0 (fill); e = 0.75; shadow 0.25 where x > 5 */
+        assert_float_equal(ci[NPTS + k], 7.5f + (k > 5 ? 25.0f : 0.0f), 1e-4);
+        /* resolution 512 256, ok 1; unknown data: 0 and the output untouched (9) */
+        assert_float_equal(ci[2 * NPTS + k], 512 + 0.256f + 0.1f + 0 + 0.09f, 1e-3);
+        assert_float_equal(oi[k], 7 + 30 + 100 + 0 + 0, 0);
+        assert_float_equal(oi[NPTS + k], 0.5f + 20 + 400 + 0, 1e-5);
+        assert_float_equal(oi[2 * NPTS + k], 1 + 10 - 100, 0);
+    }
+    slvm_exec_destroy(ex);
+    slvm_instance_destroy(inst);
+    slvm_shader_destroy(sh);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -296,6 +451,7 @@ int main(void)
         cmocka_unit_test(test_random_values),
         cmocka_unit_test(test_random_deterministic),
         cmocka_unit_test(test_matrix_cast_perspective),
+        cmocka_unit_test(test_host_lookups),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
