@@ -17,8 +17,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef GEOM_POLY_LIVE
-
 /* ------------------------------------------------------------------ shared */
 
 typedef struct view {
@@ -1057,13 +1055,9 @@ static int build_blobby(render_build *b, const ri_call *c)
   return rc;
 }
 
-#endif /* GEOM_POLY_LIVE */
-
 const render_geom_entry render_geom_curves[] = {
-#ifdef GEOM_POLY_LIVE
   {GOBO_REQ_Points, build_points},
   {GOBO_REQ_Curves, build_curves},
   {GOBO_REQ_Blobby, build_blobby},
-#endif
   {GOBO_REQ_COUNT, NULL},
 };

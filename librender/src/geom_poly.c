@@ -351,7 +351,6 @@ int render_poly_cells(int ncorners, const float *P, int nloops, const int *loop_
   return nc;
 }
 
-#ifdef GEOM_POLY_LIVE
 /* ==================================================================== pieces */
 
 typedef struct poly_data {
@@ -588,14 +587,10 @@ static int build_points_general_polygons(render_build *b, const ri_call *c)
   return build_polys(b, c, &s);
 }
 
-#endif /* GEOM_POLY_LIVE */
-
 const render_geom_entry render_geom_polys[] = {
-#ifdef GEOM_POLY_LIVE
   {GOBO_REQ_Polygon, build_polygon},
   {GOBO_REQ_GeneralPolygon, build_general_polygon},
   {GOBO_REQ_PointsPolygons, build_points_polygons},
   {GOBO_REQ_PointsGeneralPolygons, build_points_general_polygons},
-#endif
   {GOBO_REQ_COUNT, NULL},
 };

@@ -7,18 +7,6 @@
 
 #include <string.h>
 
-/* Transitional: the builders need the pipeline side of geom.h (render_submit & co., in
-   render-core's pipeline.c).  Until pipeline.h is in the tree they stay out of librender,
-   whose tables then stay empty, so librender links; the tests define GOBO_GEOM_FAKE and
-   link a recording stand-in.  Goes when the pipeline lands. */
-#if defined(GOBO_GEOM_FAKE)
-#define GEOM_POLY_LIVE 1
-#elif defined(__has_include)
-#if __has_include("pipeline.h")
-#define GEOM_POLY_LIVE 1
-#endif
-#endif
-
 /* A piece of cls over the class's whole square, RSL u v = the class's, number `index`,
    every storage-class item (face, corners) `item`: the caller changes what differs. */
 static inline render_patch render_poly_piece(const render_patch_class *cls, render_geom *g,

@@ -34,8 +34,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#ifdef GEOM_POLY_LIVE
-
 enum { PROC_C, PROC_ARCHIVE, PROC_PROGRAM, PROC_DSO };
 
 typedef struct proc_data {
@@ -384,11 +382,7 @@ static int build_procedural(render_build *b, const ri_call *c)
   return rc;
 }
 
-#endif /* GEOM_POLY_LIVE */
-
 const render_geom_entry render_geom_procs[] = {
-#ifdef GEOM_POLY_LIVE
   {GOBO_REQ_Procedural, build_procedural},
-#endif
   {GOBO_REQ_COUNT, NULL},
 };

@@ -10,7 +10,7 @@ poly_geom_src = files(
   '../../../librender/src/filter.c',
   'fake_build.c',
 )
-poly_test_args = ['-DGOBO_GEOM_FAKE'] # the real builders, with fake_build.c (geom_poly.h)
+poly_test_args = []
 poly_test_env = {}
 poly_test_depends = []
 if is_variable('gobo_cgal')
@@ -34,16 +34,13 @@ endforeach
 
 bench_programs += [{'name': 'poly', 'sources': files('bench_poly.c') + poly_geom_src,
   'dep': declare_dependency(include_directories: [render_test_inc, render_inc],
-    compile_args: '-DGOBO_GEOM_FAKE',
     dependencies: [libri_dep, test_common_dep, m_dep, dl_dep, thread_dep]),
   'suite': 'poly'}]
 
 # rendrib scenes against goldens (each looked at before it was kept): the real pipeline,
 # the CGAL module, the example procedurals.  Tolerance as the other librender goldens:
 # 2% of a channel on at most 0.5% of the pixels (sample placement and float order).
-# (transitional: only once the pipeline is in the tree; see geom_poly.h)
-if is_variable('rendrib') and oiio_dep.found() and idiff.found() and fs.exists(
-    meson.project_source_root() / 'librender' / 'src' / 'pipeline.h')
+if is_variable('rendrib') and oiio_dep.found() and idiff.found()
   poly_out = meson.current_build_dir()
   poly_golden_env = poly_test_env
   poly_golden_depends = poly_test_depends
