@@ -11,6 +11,7 @@
 #include "shade.h"
 
 #include <ri.h>
+#include <ri/rib.h>
 #include <slvm/slvm.h>
 
 #include <math.h>
@@ -761,6 +762,54 @@ static void test_errors(void **state)
   fx_finish(&f);
 }
 
+/* RIB names parameters without declarations: they are typed from the shader (a color,
+   a string, a float array, a point moved from "shader" to camera space, an integer
+   token for a float). */
+static void test_undeclared_params(void **state)
+{
+  (void)state;
+  fixture f;
+  fx_init(&f);
+  static const char rib[] =
+      "Translate 1 0 0\n"
+      "Surface \"t_params\" \"tint\" [0.1 0.2 0.3] \"label\" \"hello\" \"arr\" [4 5]\n"
+      "  \"p\" [0 0 0] \"n\" [1]\n";
+  RiAttributeBegin();
+  assert_int_equal(RIE_NOERROR, ri_rib_read_memory(rib, sizeof rib - 1, "params.rib", 0));
+  ri_state *st = ri_state_current();
+  render_material *m = render_material_get(f.s, st, &f.cam);
+  render_shade_thread *t = render_shade_thread_create(f.s);
+  tgrid tg;
+  tg_init(&tg, 3, 2);
+  char *keep[A_COUNT];
+  memcpy(keep, f.opt.aov_name, sizeof keep);
+  f.opt.aov_name[A_PW] = "otint";
+  f.opt.aov_name[A_PO] = "op";
+  f.opt.aov_name[A_SEEN] = "olabel";
+  f.opt.aov_name[A_RATE] = "oarr";
+  assert_int_equal(0, render_material_shade(m, t, &tg.g));
+  int n = tg.g.n;
+  double tint[3] = {0.1, 0.2, 0.3}, p[3] = {1, 0, 5};
+  for (int k = 0; k < n; k++) {
+    for (int c = 0; c < 3; c++) {
+      NEAR(tint[c], tg.g.aov[A_PW][c * n + k], 1e-6);
+      NEAR(p[c], tg.g.aov[A_PO][c * n + k], 1e-6);
+    }
+    NEAR(1, tg.g.aov[A_SEEN][k], 0);
+    NEAR(54, tg.g.aov[A_RATE][k], 1e-5);
+  }
+  f.opt.aov_name[A_SEEN] = "on";
+  assert_int_equal(0, render_material_shade(m, t, &tg.g));
+  for (int k = 0; k < n; k++) NEAR(1, tg.g.aov[A_SEEN][k], 0);
+  memcpy(f.opt.aov_name, keep, sizeof keep);
+  tg_finish(&tg);
+  render_shade_thread_destroy(t);
+  RiAttributeEnd();
+  ri_state_unref(st);
+  assert_int_equal(0, nwarn);
+  fx_finish(&f);
+}
+
 /* prim.c's path: render_surface_* over the material API, grid fields beyond the old ones
    left as garbage. */
 static void test_old_path(void **state)
@@ -804,7 +853,8 @@ int main(void)
       cmocka_unit_test(test_displace),        cmocka_unit_test(test_displacement_bound),
       cmocka_unit_test(test_primvars),        cmocka_unit_test(test_aov_globals),
       cmocka_unit_test(test_fog),             cmocka_unit_test(test_imager),
-      cmocka_unit_test(test_errors),          cmocka_unit_test(test_old_path),
+      cmocka_unit_test(test_errors),          cmocka_unit_test(test_undeclared_params),
+      cmocka_unit_test(test_old_path),
   };
   return cmocka_run_group_tests(tests, group_setup, group_teardown);
 }
