@@ -226,45 +226,44 @@ static void fill(float *out, int nchan, int n, const unsigned char *mask, float 
       if (!mask || mask[i]) out[(size_t)c * n + i] = v;
 }
 
-static void lookup_failed(render_textures *t, tex_entry *e, const char *what, const char *err)
+/* texture (env 0: coords are the 8 st arrays) or environment (env 1: the 4 directions). */
+static int lookup(render_textures *t, int env, const char *name, int nchan,
+                  const slvm_texopts *o, int n, const unsigned char *mask,
+                  const float *const *coords, float *out)
 {
-  pthread_mutex_lock(&t->lock);
-  report(t, e, what, err);
-  pthread_mutex_unlock(&t->lock);
+  const char *what = env ? "environment" : "texture";
+  tex_entry *e = name && *name ? opened(t, name, what) : NULL;
+  if (!e) {
+    fill(out, nchan, n, mask, o->fill);
+    return 0;
+  }
+  render_tex_filter f;
+  filter_of(t, e, o, &f);
+  char err[1024] = "";
+  int rc = env ? render_tsys_environment(t->ts, e->handle, &f, nchan, n, mask, coords, out, err,
+                                         sizeof err)
+               : render_tsys_texture(t->ts, e->handle, &f, nchan, n, mask, coords, out, err,
+                                     sizeof err);
+  if (rc) {
+    pthread_mutex_lock(&t->lock);
+    report(t, e, what, err);
+    pthread_mutex_unlock(&t->lock);
+  }
+  return 0;
 }
 
 int render_texture_lookup(render_textures *t, const char *name, int nchan,
                           const slvm_texopts *o, int n, const unsigned char *mask,
                           const float *const st[8], float *out)
 {
-  tex_entry *e = name && *name ? opened(t, name, "texture") : NULL;
-  if (!e) {
-    fill(out, nchan, n, mask, o->fill);
-    return 0;
-  }
-  render_tex_filter f;
-  filter_of(t, e, o, &f);
-  char err[1024] = "";
-  if (render_tsys_texture(t->ts, e->handle, &f, nchan, n, mask, st, out, err, sizeof err))
-    lookup_failed(t, e, "texture", err);
-  return 0;
+  return lookup(t, 0, name, nchan, o, n, mask, st, out);
 }
 
 int render_environment_lookup(render_textures *t, const char *name, int nchan,
                               const slvm_texopts *o, int n, const unsigned char *mask,
                               const float *const dir[4], float *out)
 {
-  tex_entry *e = name && *name ? opened(t, name, "environment") : NULL;
-  if (!e) {
-    fill(out, nchan, n, mask, o->fill);
-    return 0;
-  }
-  render_tex_filter f;
-  filter_of(t, e, o, &f);
-  char err[1024] = "";
-  if (render_tsys_environment(t->ts, e->handle, &f, nchan, n, mask, dir, out, err, sizeof err))
-    lookup_failed(t, e, "environment", err);
-  return 0;
+  return lookup(t, 1, name, nchan, o, n, mask, dir, out);
 }
 
 /* ---- shadow maps ------------------------------------------------------------------------ */

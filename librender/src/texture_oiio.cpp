@@ -81,6 +81,8 @@ render_tsys *render_tsys_create(void)
   t->ts->attribute("automip", 1);
   t->ts->attribute("autotile", 64);
   t->ts->attribute("latlong_up", "z");
+  // A one-channel map read as a colour is grey (replicated), as RenderMan renderers answer.
+  t->ts->attribute("gray_to_rgb", 1);
   return t;
 }
 
@@ -106,6 +108,34 @@ void render_tsys_invalidate(render_tsys *t, const char *path)
   t->ts->invalidate(ustring(path), true);
 }
 
+}  // extern "C"
+
+namespace {
+
+// The batch loop of both lookups: look(i, res) gives 1 (res holds the point's channels),
+// 0 (not looked up: the fill) or -1 (failed: reported, the rest of the batch is fill).
+template <typename Look>
+int per_point(render_tsys *t, float fill, int nchan, int n, const unsigned char *mask,
+              float *out, char *err, size_t errlen, Look look)
+{
+  float res[64];
+  int rc = 0;
+  for (int i = 0; i < n; i++) {
+    if (!active(mask, i)) continue;
+    int r = rc == 0 ? look(i, res) : 0;
+    if (r < 0) {
+      set_err(err, errlen, t->ts->geterror());
+      rc = -1;
+    }
+    for (int c = 0; c < nchan; c++) out[(size_t)c * n + i] = r > 0 ? res[c] : fill;
+  }
+  return rc;
+}
+
+}  // namespace
+
+extern "C" {
+
 int render_tsys_texture(render_tsys *t, void *h, const render_tex_filter *f, int nchan, int n,
                         const unsigned char *mask, const float *const st[8], float *out,
                         char *err, size_t errlen)
@@ -113,11 +143,8 @@ int render_tsys_texture(render_tsys *t, void *h, const render_tex_filter *f, int
   auto *th = static_cast<OIIO::TextureSystem::TextureHandle *>(h);
   auto *pt = t->ts->get_perthread_info();
   TextureOpt o = make_opt(f);
-  float res[64];
-  if (nchan > 64) nchan = 64;
-  int rc = 0;
-  for (int i = 0; i < n; i++) {
-    if (!active(mask, i)) continue;
+  nchan = nchan > 64 ? 64 : nchan;
+  return per_point(t, f->fill, nchan, n, mask, out, err, errlen, [&](int i, float *res) {
     // The quadrilateral (s0 t0)...(s3 t3) -> its centre and the derivatives along its two
     // sides (corner 1 is the u neighbour, corner 3 the v neighbour of corner 0).
     float s0 = st[0][i], t0 = st[1][i], s1 = st[2][i], t1 = st[3][i];
@@ -126,16 +153,9 @@ int render_tsys_texture(render_tsys *t, void *h, const render_tex_filter *f, int
     float dsdx = 0.5f * ((s1 - s0) + (s2 - s3)), dtdx = 0.5f * ((t1 - t0) + (t2 - t3));
     float dsdy = 0.5f * ((s3 - s0) + (s2 - s1)), dtdy = 0.5f * ((t3 - t0) + (t2 - t1));
     // NaN or infinite coordinates (a shader's 0/0) read nothing: fill
-    bool finite = std::isfinite(s + tt + dsdx + dtdx + dsdy + dtdy);
-    bool ok = rc == 0 && finite &&
-              t->ts->texture(th, pt, o, s, tt, dsdx, dtdx, dsdy, dtdy, nchan, res);
-    if (!ok && rc == 0 && finite) {
-      set_err(err, errlen, t->ts->geterror());
-      rc = -1;
-    }
-    for (int c = 0; c < nchan; c++) out[(size_t)c * n + i] = ok ? res[c] : f->fill;
-  }
-  return rc;
+    if (!std::isfinite(s + tt + dsdx + dtdx + dsdy + dtdy)) return 0;
+    return t->ts->texture(th, pt, o, s, tt, dsdx, dtdx, dsdy, dtdy, nchan, res) ? 1 : -1;
+  });
 }
 
 int render_tsys_environment(render_tsys *t, void *h, const render_tex_filter *f, int nchan,
@@ -145,26 +165,18 @@ int render_tsys_environment(render_tsys *t, void *h, const render_tex_filter *f,
   auto *th = static_cast<OIIO::TextureSystem::TextureHandle *>(h);
   auto *pt = t->ts->get_perthread_info();
   TextureOpt o = make_opt(f);
-  float res[64];
-  if (nchan > 64) nchan = 64;
-  int rc = 0;
-  for (int i = 0; i < n; i++) {
-    if (!active(mask, i)) continue;
+  nchan = nchan > 64 ? 64 : nchan;
+  return per_point(t, f->fill, nchan, n, mask, out, err, errlen, [&](int i, float *res) {
     Imath::V3f d[4];
     for (int k = 0; k < 4; k++)
       d[k] = Imath::V3f(dir[k][i], dir[k][(size_t)n + i], dir[k][2 * (size_t)n + i]);
     Imath::V3f R = 0.25f * (d[0] + d[1] + d[2] + d[3]);
     Imath::V3f dRdx = 0.5f * ((d[1] - d[0]) + (d[2] - d[3]));
     Imath::V3f dRdy = 0.5f * ((d[3] - d[0]) + (d[2] - d[1]));
-    bool usable = R.length2() > 0 && std::isfinite(R.length2() + dRdx.length2() + dRdy.length2());
-    bool ok = rc == 0 && usable && t->ts->environment(th, pt, o, R, dRdx, dRdy, nchan, res);
-    if (!ok && rc == 0 && usable) {
-      set_err(err, errlen, t->ts->geterror());
-      rc = -1;
-    }
-    for (int c = 0; c < nchan; c++) out[(size_t)c * n + i] = ok ? res[c] : f->fill;
-  }
-  return rc;
+    if (!(R.length2() > 0) || !std::isfinite(R.length2() + dRdx.length2() + dRdy.length2()))
+      return 0;
+    return t->ts->environment(th, pt, o, R, dRdx, dRdy, nchan, res) ? 1 : -1;
+  });
 }
 
 int render_tsys_info(render_tsys *t, void *h, const char *data, char kind, int count, void *out)

@@ -36,18 +36,7 @@ PtDspyError shadow_open(PtDspyImageHandle *image, const char *drivername, const 
 PtDspyError shadow_query(PtDspyImageHandle image, PtDspyQueryType type, int datalen, void *data)
 {
   const ShadowImage *im = static_cast<const ShadowImage *>(image);
-  if (type == PkOverwriteQuery && datalen >= (int)sizeof(PtDspyOverwriteInfo)) {
-    PtDspyOverwriteInfo o = {1, 0};
-    std::memcpy(data, &o, sizeof o);
-    return PkDspyErrorNone;
-  }
-  if (type == PkSizeQuery && datalen >= (int)sizeof(PtDspySizeInfo)) {
-    PtDspySizeInfo s = {im ? (PtDspyUnsigned32)im->m.width : 512u,
-                        im ? (PtDspyUnsigned32)im->m.height : 512u, 1.0f};
-    std::memcpy(data, &s, sizeof s);
-    return PkDspyErrorNone;
-  }
-  return PkDspyErrorUnsupported;
+  return gobo_depthmap_query(im ? &im->m : nullptr, type, datalen, data);
 }
 
 PtDspyError shadow_data(PtDspyImageHandle image, int xmin, int xmax1, int ymin, int ymax1,

@@ -37,18 +37,7 @@ static PtDspyError zfile_query(PtDspyImageHandle image, PtDspyQueryType type, in
                                void *data)
 {
   const zfile_image *im = image;
-  if (type == PkOverwriteQuery && datalen >= (int)sizeof(PtDspyOverwriteInfo)) {
-    PtDspyOverwriteInfo o = {1, 0};
-    memcpy(data, &o, sizeof o);
-    return PkDspyErrorNone;
-  }
-  if (type == PkSizeQuery && datalen >= (int)sizeof(PtDspySizeInfo)) {
-    PtDspySizeInfo s = {im ? (PtDspyUnsigned32)im->m.width : 512u,
-                        im ? (PtDspyUnsigned32)im->m.height : 512u, 1.0f};
-    memcpy(data, &s, sizeof s);
-    return PkDspyErrorNone;
-  }
-  return PkDspyErrorUnsupported;
+  return gobo_depthmap_query(im ? &im->m : NULL, type, datalen, data);
 }
 
 static PtDspyError zfile_data(PtDspyImageHandle image, int xmin, int xmax1, int ymin, int ymax1,

@@ -104,6 +104,24 @@ static inline PtDspyError gobo_depthmap_open(gobo_depthmap *m, const char *modul
   return PkDspyErrorNone;
 }
 
+/* DspyImageQuery's answers for a depth driver: overwrite, and the map's size. */
+static inline PtDspyError gobo_depthmap_query(const gobo_depthmap *m, PtDspyQueryType type,
+                                              int datalen, void *data)
+{
+  if (type == PkOverwriteQuery && datalen >= (int)sizeof(PtDspyOverwriteInfo)) {
+    PtDspyOverwriteInfo o = {1, 0};
+    memcpy(data, &o, sizeof o);
+    return PkDspyErrorNone;
+  }
+  if (type == PkSizeQuery && datalen >= (int)sizeof(PtDspySizeInfo)) {
+    PtDspySizeInfo s = {m ? (PtDspyUnsigned32)m->width : 512u,
+                        m ? (PtDspyUnsigned32)m->height : 512u, 1.0f};
+    memcpy(data, &s, sizeof s);
+    return PkDspyErrorNone;
+  }
+  return PkDspyErrorUnsupported;
+}
+
 static inline PtDspyError gobo_depthmap_data(gobo_depthmap *m, int xmin, int xmax1, int ymin,
                                              int ymax1, int entrysize,
                                              const unsigned char *data)

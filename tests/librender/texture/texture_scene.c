@@ -103,17 +103,34 @@ static int build(surf *s, int which, const double to_cam[3])
 }
 
 /* The hider's grid (xyz per point) of a shaded grid (SoA): P, Ci, Oi into aos (9n). */
-static void to_hider(const render_shade_grid *s, float *aos, render_grid *g)
+/* Shades s with m (NULL: a depth pass, opaque and unshaded), gives it to the hider (which
+   wants xyz per point where the shading grid has SoA) and frees it; the failures, counted. */
+static int add_surf(render_frame *f, render_material *m, render_shade_thread *t, surf *s)
 {
-  int n = s->n;
-  const float *src[3] = {s->P, s->Ci, s->Oi};
-  for (int a = 0; a < 3; a++)
-    for (int i = 0; i < n; i++)
-      for (int q = 0; q < 3; q++) aos[(size_t)a * 3 * n + 3 * i + q] = src[a][q * n + i];
-  memset(g, 0, sizeof *g);
-  g->nu = s->nu, g->nv = s->nv;
-  g->P = aos, g->Ci = aos + 3 * n, g->Oi = aos + 6 * n;
-  g->smooth = 1;
+  render_shade_grid *sg = &s->g;
+  int n = sg->n, bad = 0;
+  if (!m)
+    for (int i = 0; i < 3 * n; i++) sg->Oi[i] = 1;
+  else if (render_material_shade(m, t, sg))
+    bad++;
+  float *aos = malloc(sizeof(float) * 9 * (size_t)n);
+  if (aos) {
+    const float *src[3] = {sg->P, sg->Ci, sg->Oi};
+    for (int a = 0; a < 3; a++)
+      for (int i = 0; i < n; i++)
+        for (int q = 0; q < 3; q++) aos[(size_t)a * 3 * n + 3 * i + q] = src[a][q * n + i];
+    render_grid g;
+    memset(&g, 0, sizeof g);
+    g.nu = sg->nu, g.nv = sg->nv;
+    g.P = aos, g.Ci = aos + 3 * n, g.Oi = aos + 6 * n;
+    g.smooth = 1;
+    if (render_frame_add_grid(f, &g)) bad++;
+  } else {
+    bad++;
+  }
+  free(aos);
+  free(s->buf);
+  return bad;
 }
 
 static void on_msg(void *user, int severity, const char *message)
@@ -123,11 +140,95 @@ static void on_msg(void *user, int severity, const char *message)
   if (severity >= RENDER_WARNING) ++*bad;
 }
 
-static void translation(float m[4][4], const double t[3])
+/* A frame's options: size, perspective fov, PixelSamples ss, a camera that only translates
+   (world -> camera p + move), one display; messages count into *bad. */
+static void frame_options(render_options *o, int w, int h, float fov, int ss,
+                          const double move[3], int *bad)
 {
-  memset(m, 0, 16 * sizeof(float));
-  for (int i = 0; i < 4; i++) m[i][i] = 1;
-  for (int q = 0; q < 3; q++) m[3][q] = (float)t[q];
+  render_options_init(o);
+  o->xres = w, o->yres = h;
+  o->projection = RENDER_PROJ_PERSPECTIVE;
+  o->fov = fov;
+  o->near_clip = 0.1f, o->far_clip = 1000;
+  o->xsamples = o->ysamples = (float)ss;
+  o->error = on_msg, o->error_user = bad;
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) o->world_to_camera[i][j] = i == j;
+  for (int q = 0; q < 3; q++) o->world_to_camera[3][q] = (float)move[q];
+}
+
+/* A Make* request with positional arguments a. */
+static int make(render_textures *tex, ri_req req, const ri_arg *a, int nargs)
+{
+  ri_call c;
+  memset(&c, 0, sizeof c);
+  c.req = req, c.info = &ri_requests[req], c.nargs = nargs, c.args = a, c.nkeys = 1;
+  return render_make(tex, &c);
+}
+
+static ri_arg S(const char *s) { ri_arg a = {1, 0, 0, (RtString)s, 0, 0, 0}; return a; }
+static ri_arg F(float f) { ri_arg a = {1, f, 0, 0, 0, 0, 0}; return a; }
+
+/* The shading of a beauty pass: textures, shaders, one thread, and libri's state with the
+   camera's move before WorldBegin (so "shader" and "world" spaces are right). */
+typedef struct shading {
+  render_camera cam;
+  render_textures *tex;
+  render_shaders *sh;
+  render_shade_thread *t;
+} shading;
+
+static int shading_begin(shading *sd, const render_options *o, const char *dir,
+                         const double move[3])
+{
+  memset(sd, 0, sizeof *sd);
+  if (render_camera_init(&sd->cam, o) || !(sd->tex = render_textures_create(o)) ||
+      !(sd->sh = render_shaders_create(dir, o)) || !(sd->t = render_shade_thread_create(sd->sh)))
+    return -1;
+  render_textures_camera(sd->tex, (const double(*)[4])sd->cam.world_to_camera);
+  render_shaders_textures(sd->sh, sd->tex);
+  RiBegin("/dev/null");
+  RiTranslate((RtFloat)move[0], (RtFloat)move[1], (RtFloat)move[2]);
+  RiWorldBegin();
+  return 0;
+}
+
+/* The material of what was declared since shading_begin (NULL on failure). */
+static render_material *shading_material(shading *sd)
+{
+  ri_state *st = ri_state_current();
+  render_material *m = render_material_get(sd->sh, st, &sd->cam);
+  ri_state_unref(st);
+  return m;
+}
+
+static void shading_end(shading *sd)
+{
+  RiWorldEnd();
+  RiEnd();
+  render_shade_thread_destroy(sd->t);
+  render_shaders_destroy(sd->sh);
+  render_textures_destroy(sd->tex);
+}
+
+/* Renders the grids made by mk(k) for k < count with material m into a frame of o. */
+static int render_grids(const render_options *o, render_material *m, render_shade_thread *t,
+                        int count, int (*mk)(surf *, int, const double *), const double *move)
+{
+  render_frame *f = render_frame_create(o);
+  if (!f) return 1;
+  int bad = 0;
+  for (int k = 0; k < count; k++) {
+    surf s;
+    if (mk(&s, k, move)) {
+      bad++;
+      break;
+    }
+    bad += add_surf(f, m, t, &s);
+  }
+  if (render_frame_finish(f)) bad++;
+  render_frame_destroy(f);
+  return bad;
 }
 
 static int shadow_scene(char **argv)
@@ -136,69 +237,24 @@ static int shadow_scene(char **argv)
   char zpath[4096], shd[4096];
   snprintf(zpath, sizeof zpath, "%s/spot.z", argv[2]);
   snprintf(shd, sizeof shd, "%s/spot.shd", argv[2]);
-
-  /* ---- the depth pass: the light's view, 128 x 128, fov 60 ---- */
   const double light_cam[3] = {0, 0, 5}, eye_cam[3] = {-0.8, -0.6, 6};
+
+  /* the depth pass: the light's view, 128 x 128, fov 60, into the zfile plug-in */
   render_options lo;
-  render_options_init(&lo);
-  lo.xres = lo.yres = 128;
-  lo.projection = RENDER_PROJ_PERSPECTIVE;
-  lo.fov = 60;
-  lo.near_clip = 0.1f, lo.far_clip = 100;
-  lo.xsamples = lo.ysamples = 2;
-  lo.error = on_msg, lo.error_user = &bad;
+  frame_options(&lo, 128, 128, 60, 2, light_cam, &bad);
   lo.display_path = render_strdup(argv[3]);
-  translation(lo.world_to_camera, light_cam);
   if (render_options_display(&lo, zpath, "zfile", "z", 0, NULL)) return 1;
-  render_frame *f = render_frame_create(&lo);
-  if (!f) return 1;
-  for (int w = 0; w < 3; w++) {
-    surf s;
-    if (build(&s, w, light_cam)) return 1;
-    for (int i = 0; i < 3 * s.g.n; i++) s.g.Oi[i] = 1;
-    render_grid g;
-    float *aos = malloc(sizeof(float) * 9 * (size_t)s.g.n);
-    if (!aos) return 1;
-    to_hider(&s.g, aos, &g);
-    render_frame_add_grid(f, &g);
-    free(aos);
-    free(s.buf);
-  }
-  if (render_frame_finish(f)) bad++;
-  render_frame_destroy(f);
+  bad += render_grids(&lo, NULL, NULL, 3, build, light_cam);
   render_options_finish(&lo);
 
-  /* ---- MakeShadow ---- */
+  /* MakeShadow, then the beauty pass lit by shadowspot */
   render_options opt;
-  render_options_init(&opt);
-  opt.xres = 320, opt.yres = 240;
-  opt.projection = RENDER_PROJ_PERSPECTIVE;
-  opt.fov = 55;
-  opt.near_clip = 0.1f, opt.far_clip = 100;
-  opt.xsamples = opt.ysamples = 3;
-  opt.error = on_msg, opt.error_user = &bad;
-  translation(opt.world_to_camera, eye_cam);
+  frame_options(&opt, 320, 240, 55, 3, eye_cam, &bad);
   if (render_options_display(&opt, argv[1], "file", "rgba", 0, NULL)) return 1;
-  render_camera cam;
-  if (render_camera_init(&cam, &opt)) return 1;
-  render_textures *tex = render_textures_create(&opt);
-  if (!tex) return 1;
-  render_textures_camera(tex, (const double(*)[4])cam.world_to_camera);
-  ri_arg ma[2] = {{1, 0, 0, zpath, 0, 0, 0}, {1, 0, 0, shd, 0, 0, 0}};
-  ri_call mc;
-  memset(&mc, 0, sizeof mc);
-  mc.req = GOBO_REQ_MakeShadow, mc.info = &ri_requests[GOBO_REQ_MakeShadow];
-  mc.nargs = 2, mc.args = ma, mc.nkeys = 1;
-  if (render_make(tex, &mc)) bad++;
-
-  /* ---- the beauty pass: shadowspot through the material API ---- */
-  render_shaders *sh = render_shaders_create(argv[2], &opt);
-  render_shade_thread *t = sh ? render_shade_thread_create(sh) : NULL;
-  if (!t) return 1;
-  render_shaders_textures(sh, tex);
-  RiBegin("/dev/null");
-  RiTranslate((RtFloat)eye_cam[0], (RtFloat)eye_cam[1], (RtFloat)eye_cam[2]);
-  RiWorldBegin();
+  shading sd;
+  if (shading_begin(&sd, &opt, argv[2], eye_cam)) return 1;
+  ri_arg ma[2] = {S(zpath), S(shd)};
+  if (make(sd.tex, GOBO_REQ_MakeShadow, ma, 2)) bad++;
   RiDeclare("shadowname", "uniform string");
   RiDeclare("samples", "uniform float");
   RiDeclare("blur", "uniform float");
@@ -212,38 +268,18 @@ static int shadow_scene(char **argv)
                 "conedeltaangle", &delta, "shadowname", &map, "samples", &samples, "blur",
                 &blur, "bias", &bias, RI_NULL);
   RiSurface("matte", RI_NULL);
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(sh, st, &cam);
-  f = render_frame_create(&opt);
-  if (!m || !f) return 1;
-  for (int w = 0; w < 3; w++) {
-    surf s;
-    if (build(&s, w, eye_cam)) return 1;
-    if (render_material_shade(m, t, &s.g)) bad++;
-    render_grid g;
-    float *aos = malloc(sizeof(float) * 9 * (size_t)s.g.n);
-    if (!aos) return 1;
-    to_hider(&s.g, aos, &g);
-    render_frame_add_grid(f, &g);
-    free(aos);
-    free(s.buf);
-  }
-  ri_state_unref(st);
-  RiWorldEnd();
-  RiEnd();
-  if (render_frame_finish(f)) bad++;
-  render_frame_destroy(f);
-  render_shade_thread_destroy(t);
-  render_shaders_destroy(sh);
-  render_textures_destroy(tex);
+  render_material *m = shading_material(&sd);
+  bad += m ? render_grids(&opt, m, sd.t, 3, build, eye_cam) : 1;
+  shading_end(&sd);
   render_options_finish(&opt);
   return bad ? 1 : 0;
 }
 
 /* The floor y = -1 from z = 1 to 200, its grid spread as the view spreads it (x within
    the frustum, z geometric) so micropolygons are about the same size on screen. */
-static int floor_grid(surf *s)
+static int floor_grid(surf *s, int which, const double *move)
 {
+  (void)which, (void)move;
   enum { NU = 96, NV = 160 };
   if (surf_init(s, NU, NV)) return -1;
   const double z0 = 1, z1 = 200, lr = log(z1 / z0), k = 0.8;
@@ -282,38 +318,17 @@ static int plane_scene(char **argv)
     }
   fclose(fp);
 
+  static const double eye[3] = {0, 0, 0};
   render_options opt;
-  render_options_init(&opt);
-  opt.xres = 320, opt.yres = 240;
-  opt.projection = RENDER_PROJ_PERSPECTIVE;
-  opt.fov = 50;
+  frame_options(&opt, 320, 240, 50, 3, eye, &bad);
   /* the window shifted down: the horizon a quarter from the top */
   opt.screen_set = 1;
   opt.screen[0] = -4.0f / 3, opt.screen[1] = 4.0f / 3, opt.screen[2] = -1.5f, opt.screen[3] = 0.5f;
-  opt.near_clip = 0.1f, opt.far_clip = 1000;
-  opt.xsamples = opt.ysamples = 3;
-  opt.error = on_msg, opt.error_user = &bad;
   if (render_options_display(&opt, argv[1], "file", "rgba", 0, NULL)) return 1;
-  render_camera cam;
-  if (render_camera_init(&cam, &opt)) return 1;
-  render_textures *tex = render_textures_create(&opt);
-  if (!tex) return 1;
-  render_textures_camera(tex, (const double(*)[4])cam.world_to_camera);
-  ri_arg ma[7] = {{1, 0, 0, pic, 0, 0, 0}, {1, 0, 0, tx, 0, 0, 0},
-                  {1, 0, 0, "periodic", 0, 0, 0}, {1, 0, 0, "periodic", 0, 0, 0},
-                  {1, 0, 0, "gaussian", 0, 0, 0}, {1, 2, 0, 0, 0, 0, 0}, {1, 2, 0, 0, 0, 0, 0}};
-  ri_call mc;
-  memset(&mc, 0, sizeof mc);
-  mc.req = GOBO_REQ_MakeTexture, mc.info = &ri_requests[GOBO_REQ_MakeTexture];
-  mc.nargs = 7, mc.args = ma, mc.nkeys = 1;
-  if (render_make(tex, &mc)) bad++;
-
-  render_shaders *sh = render_shaders_create(argv[2], &opt);
-  render_shade_thread *t = sh ? render_shade_thread_create(sh) : NULL;
-  if (!t) return 1;
-  render_shaders_textures(sh, tex);
-  RiBegin("/dev/null");
-  RiWorldBegin();
+  shading sd;
+  if (shading_begin(&sd, &opt, argv[2], eye)) return 1;
+  ri_arg ma[7] = {S(pic), S(tx), S("periodic"), S("periodic"), S("gaussian"), F(2), F(2)};
+  if (make(sd.tex, GOBO_REQ_MakeTexture, ma, 7)) bad++;
   RtFloat amb = 0.35f, dist = 0.8f;
   RtPoint from = {1, 4, 1}, to = {0, 0, 0};
   RtString map = tx;
@@ -321,27 +336,9 @@ static int plane_scene(char **argv)
   RiLightSource("distantlight", "intensity", &dist, "from", from, "to", to, RI_NULL);
   RiDeclare("texturename", "uniform string");
   RiSurface("txplane", "texturename", &map, RI_NULL);
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(sh, st, &cam);
-  render_frame *f = render_frame_create(&opt);
-  surf s;
-  if (!m || !f || floor_grid(&s)) return 1;
-  if (render_material_shade(m, t, &s.g)) bad++;
-  render_grid g;
-  float *aos = malloc(sizeof(float) * 9 * (size_t)s.g.n);
-  if (!aos) return 1;
-  to_hider(&s.g, aos, &g);
-  render_frame_add_grid(f, &g);
-  free(aos);
-  free(s.buf);
-  ri_state_unref(st);
-  RiWorldEnd();
-  RiEnd();
-  if (render_frame_finish(f)) bad++;
-  render_frame_destroy(f);
-  render_shade_thread_destroy(t);
-  render_shaders_destroy(sh);
-  render_textures_destroy(tex);
+  render_material *m = shading_material(&sd);
+  bad += m ? render_grids(&opt, m, sd.t, 1, floor_grid, eye) : 1;
+  shading_end(&sd);
   render_options_finish(&opt);
   return bad ? 1 : 0;
 }
