@@ -180,17 +180,9 @@ static render_geom_fn find_builder(const render_geom_entry *t, ri_req req)
 static void on_geometry(void *self, const ri_call *c)
 {
   (void)self;
-  /* the builders themselves until the pipeline lists them in render_geom_patches and
-     render_geom_subdivs (librender links them only with the pipeline's side of geom.h) */
-  static const render_geom_entry builders[] = {
-    {GOBO_REQ_Patch, geom_build_patch},
-    {GOBO_REQ_PatchMesh, geom_build_patch_mesh},
-    {GOBO_REQ_NuPatch, geom_build_nupatch},
-    {GOBO_REQ_SubdivisionMesh, geom_build_subdiv},
-    {GOBO_REQ_Geometry, geom_build_geometry},
-    {GOBO_REQ_COUNT, NULL},
-  };
-  render_geom_fn fn = find_builder(builders, c->req);
+  render_geom_fn fn = find_builder(render_geom_patches, c->req);
+  if (!fn)
+    fn = find_builder(render_geom_subdivs, c->req);
   if (!fn)
     return;
   fake.built++;

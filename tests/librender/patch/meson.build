@@ -2,6 +2,8 @@
 # tested through libri's real front end with a fake pipeline that records the pieces.
 if is_variable('libri_dep')
   patch_geom_src = files(
+    '../../../librender/src/geom_patch.c',
+    '../../../librender/src/geom_subdiv.c',
     '../../../librender/src/geom_patch_mesh.c',
     '../../../librender/src/geom_patch_bez.c',
     '../../../librender/src/geom_patch_teapot.c',
@@ -21,4 +23,19 @@ if is_variable('libri_dep')
     'dep': declare_dependency(include_directories: patch_test_inc,
                               dependencies: [libri_dep, m_dep]),
   }]
+endif
+
+
+# rendrib through the real pipeline: a golden image (looked at before it was committed) of
+# the teapot, a periodic b-spline tube, a Bezier patch with varying colour, a rational
+# NuPatch, a Catmull-Clark cube, a creased and holed cube and an n-gon prism with varying
+# colour.  The tolerance is the quadrics golden's: a few pixels may move with sampling
+# changes in the hider; a wrong surface moves many.
+if is_variable('rendrib') and oiio_dep.found() and idiff.found()
+  patch_out = meson.current_build_dir()
+  test('librender-golden-patches', python3,
+    args: [golden_py, 'image', files('../../images/librender-patches.tif'),
+      patch_out / 'patches.tif', '--fail', '0.02', '--failpercent', '0.5',
+      '--', rendrib, '-t', '2', '-o', patch_out / 'patches.tif', files('scenes/patches.rib')],
+    suite: ['librender', 'librender-patch'], timeout: 120)
 endif
