@@ -10,8 +10,9 @@
 
 /* The frame's loaded shaders, found on path (':'-separated, may be NULL) then
    $GOBO_SHADER_PATH, ".", the installed and the build tree's standard shaders (DSO
-   shadeops on the same path).  opt (kept: the frame's AOV names, camera options for option(), messages) must outlive
-   s.  Destroy s after every render_shade_thread made for it. */
+   shadeops on the same path).  opt (kept: the frame's AOV names, camera options for
+   option(), messages) must outlive s.  Destroy s after every render_shade_thread made
+   for it. */
 typedef struct render_shaders render_shaders;
 render_shaders *render_shaders_create(const char *path, const render_options *opt);
 void render_shaders_destroy(render_shaders *s);

@@ -8,8 +8,8 @@
  * (world space is camera space).  The same four lights (ambient, distant, point, spot)
  * light every ball; tiles: constant, matte, plastic, metal, shinymetal (environment map),
  * paintedplastic as t_painted (texture; see t_painted.sl), matte in fog, matte with
- * depthcue, plastic with bumpy displacement (the texture as bump map).  The "background" imager fills what no ball
- * covers.  The image is 8-bit PPM, values clamped, no gamma.
+ * depthcue, plastic with bumpy displacement (the texture as bump map).  The "background"
+ * imager fills what no ball covers.  The image is 8-bit PPM, values clamped, no gamma.
  */
 #include "shade.h"
 

@@ -45,6 +45,8 @@ typedef struct fixture {
   render_options opt;
   render_camera cam;
   render_shaders *s;
+  render_shade_thread *t;
+  char *aov[RENDER_MAX_AOV]; /* the names as made: tests rename them, fx_finish restores */
 } fixture;
 
 /* Output variables the tests read back, in this order (size 3 unless named below). */
@@ -67,14 +69,29 @@ static void fx_init(fixture *f)
   for (int k = 0; k < A_COUNT; k++)
     assert_int_equal(k, render_options_aov(&f->opt, aov_names[k], aov_size(k)));
   assert_int_equal(0, render_camera_init(&f->cam, &f->opt));
+  memcpy(f->aov, f->opt.aov_name, sizeof f->aov);
   f->s = render_shaders_create(SHADE_TEST_DIR, &f->opt);
   assert_non_null(f->s);
+  f->t = render_shade_thread_create(f->s);
+  assert_non_null(f->t);
   nwarn = 0;
+}
+
+/* The material of the current attributes (it keeps its own reference to the snapshot). */
+static render_material *fx_material(fixture *f)
+{
+  ri_state *st = ri_state_current();
+  render_material *m = render_material_get(f->s, st, &f->cam);
+  ri_state_unref(st);
+  assert_non_null(m);
+  return m;
 }
 
 static void fx_finish(fixture *f)
 {
+  render_shade_thread_destroy(f->t);
   render_shaders_destroy(f->s);
+  memcpy(f->opt.aov_name, f->aov, sizeof f->aov);
   render_options_finish(&f->opt);
 }
 
@@ -194,9 +211,8 @@ static void test_constant(void **state)
   RtColor os = {0.5f, 0.5f, 0.5f};
   RiOpacity(os);
   RiSurface("constant", RI_NULL);
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(f.s, st, &f.cam);
-  render_shade_thread *t = render_shade_thread_create(f.s);
+  render_material *m = fx_material(&f);
+  render_shade_thread *t = f.t;
   tgrid tg;
   tg_init(&tg, 5, 4);
   for (int k = 0; k < 3 * tg.g.n; k++) tg.g.Os[k] = 0.5f;
@@ -208,9 +224,7 @@ static void test_constant(void **state)
       NEAR(0.5, tg.g.Oi[c * n + k], 1e-6);
     }
   tg_finish(&tg);
-  render_shade_thread_destroy(t);
   RiAttributeEnd();
-  ri_state_unref(st);
   fx_finish(&f);
 }
 
@@ -233,16 +247,15 @@ static void test_headlight(void **state)
   (void)state;
   fixture f;
   fx_init(&f);
-  render_shade_thread *t = render_shade_thread_create(f.s);
+  render_shade_thread *t = f.t;
   tgrid tg;
   tg_init(&tg, 4, 4);
   const char *names[] = {"nosuchshader", "fog"}; /* missing; not a surface shader */
   for (int i = 0; i < 2; i++) {
     RiAttributeBegin();
     RiSurface((RtToken)names[i], RI_NULL);
-    ri_state *st = ri_state_current();
     nwarn = 0;
-    render_material *m = render_material_get(f.s, st, &f.cam);
+    render_material *m = fx_material(&f);
     assert_non_null(m);
     assert_int_equal(1, nwarn);
     uint32_t want = 1u << SLVM_G_N | 1u << SLVM_G_I | 1u << SLVM_G_CS | 1u << SLVM_G_OS;
@@ -250,10 +263,8 @@ static void test_headlight(void **state)
     assert_int_equal(0, render_material_shade(m, t, &tg.g));
     check_headlight(&tg.g);
     RiAttributeEnd();
-    ri_state_unref(st);
-  }
+    }
   tg_finish(&tg);
-  render_shade_thread_destroy(t);
   fx_finish(&f);
 }
 
@@ -282,9 +293,8 @@ static void test_lights(void **state)
   fx_init(&f);
   RiAttributeBegin();
   matte_scene();
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(f.s, st, &f.cam);
-  render_shade_thread *t = render_shade_thread_create(f.s);
+  render_material *m = fx_material(&f);
+  render_shade_thread *t = f.t;
   /* three sizes in a row: the execs are remade and still right */
   int sizes[][2] = {{5, 4}, {5, 4}, {9, 2}, {5, 4}};
   for (int i = 0; i < 4; i++) {
@@ -294,9 +304,7 @@ static void test_lights(void **state)
     check_matte(&tg.g);
     tg_finish(&tg);
   }
-  render_shade_thread_destroy(t);
   RiAttributeEnd();
-  ri_state_unref(st);
   assert_int_equal(0, nwarn);
   fx_finish(&f);
 }
@@ -332,8 +340,7 @@ static void test_lights_threads(void **state)
   fx_init(&f);
   RiAttributeBegin();
   matte_scene();
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(f.s, st, &f.cam);
+  render_material *m = fx_material(&f);
   pthread_t th[3];
   job jobs[3];
   for (int i = 0; i < 3; i++) {
@@ -345,7 +352,6 @@ static void test_lights_threads(void **state)
     assert_int_equal(0, jobs[i].bad);
   }
   RiAttributeEnd();
-  ri_state_unref(st);
   fx_finish(&f);
 }
 
@@ -360,9 +366,8 @@ static void test_spaces(void **state)
   RiTranslate(0, 1, 0);
   RiSurface("t_spaces", RI_NULL);
   RiScale(2, 2, 2);
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(f.s, st, &f.cam);
-  render_shade_thread *t = render_shade_thread_create(f.s);
+  render_material *m = fx_material(&f);
+  render_shade_thread *t = f.t;
   tgrid tg;
   tg_init(&tg, 5, 4);
   assert_int_equal(0, render_material_shade(m, t, &tg.g));
@@ -390,9 +395,7 @@ static void test_spaces(void **state)
   assert_int_equal(0, render_material_shade(m, t, &tg.g));
   for (int k = 0; k < n; k++) NEAR(tg.g.P[2 * n + k] - 3, tg.g.aov[A_PO][2 * n + k], 1e-5);
   tg_finish(&tg);
-  render_shade_thread_destroy(t);
   RiAttributeEnd();
-  ri_state_unref(st);
   assert_int_equal(0, nwarn);
   fx_finish(&f);
 }
@@ -412,9 +415,8 @@ static void test_queries(void **state)
   RiDisplacement("t_disp", RI_NULL);
   RiSurface("t_query", RI_NULL);
   RiScale(2, 2, 2);
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(f.s, st, &f.cam);
-  render_shade_thread *t = render_shade_thread_create(f.s);
+  render_material *m = fx_material(&f);
+  render_shade_thread *t = f.t;
   tgrid tg;
   tg_init(&tg, 3, 3);
   assert_int_equal(0, render_material_shade(m, t, &tg.g));
@@ -431,9 +433,7 @@ static void test_queries(void **state)
     NEAR(want[i], tg.g.aov[A_SEEN][0], fabs(want[i]) * 1e-5);
   }
   tg_finish(&tg);
-  render_shade_thread_destroy(t);
   RiAttributeEnd();
-  ri_state_unref(st);
   assert_int_equal(0, nwarn);
   fx_finish(&f);
 }
@@ -448,15 +448,12 @@ static void test_messages(void **state)
   RiLightSource("t_msglight", "intensity", &two, RI_NULL);
   RiDisplacement("t_disp", "Km", &km, RI_NULL);
   RiSurface("t_msgsurf", "Kd", &kd, RI_NULL);
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(f.s, st, &f.cam);
+  render_material *m = fx_material(&f);
   assert_int_equal(1, render_material_displaces(m));
-  render_shade_thread *t = render_shade_thread_create(f.s);
+  render_shade_thread *t = f.t;
   tgrid tg;
   tg_init(&tg, 5, 3);
   /* the names are the frame's AOVs: read them through the slots */
-  char *keep[A_COUNT];
-  memcpy(keep, f.opt.aov_name, sizeof keep);
   f.opt.aov_name[A_PW] = "lit";
   f.opt.aov_name[A_SEEN] = "li";
   f.opt.aov_name[A_RATE] = "dispamt";
@@ -492,11 +489,8 @@ static void test_messages(void **state)
   for (int k = 0; k < n; k++) NEAR(-1, copy.g.aov[A_RATE][k], 0);
   tg_finish(&copy);
   tg_finish(&other);
-  memcpy(f.opt.aov_name, keep, sizeof keep);
   tg_finish(&tg);
-  render_shade_thread_destroy(t);
   RiAttributeEnd();
-  ri_state_unref(st);
   assert_int_equal(0, nwarn);
   fx_finish(&f);
 }
@@ -509,10 +503,9 @@ static void test_displace(void **state)
   RiAttributeBegin();
   RtFloat km = 0.5f;
   RiDisplacement("t_disp", "Km", &km, RI_NULL);
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(f.s, st, &f.cam);
+  render_material *m = fx_material(&f);
   assert_true(render_material_needs(m) & (1u << SLVM_G_U));
-  render_shade_thread *t = render_shade_thread_create(f.s);
+  render_shade_thread *t = f.t;
   tgrid tg;
   tg_init(&tg, 5, 4);
   assert_int_equal(0, render_material_displace(m, t, &tg.g));
@@ -529,9 +522,7 @@ static void test_displace(void **state)
     NEAR(1, fabs(-0.25 * N[0] - N[2]) / (l * sqrt(1.0625)), 1e-4); /* calculatenormal */
   }
   tg_finish(&tg);
-  render_shade_thread_destroy(t);
   RiAttributeEnd();
-  ri_state_unref(st);
   assert_int_equal(0, nwarn);
   fx_finish(&f);
 }
@@ -554,14 +545,12 @@ static void test_displacement_bound(void **state)
       RtString s = (RtString)spaces[i];
       RiAttribute("displacementbound", "coordinatesystem", &s, RI_NULL);
     }
-    ri_state *st = ri_state_current();
-    render_material *m = render_material_get(f.s, st, &f.cam);
+    render_material *m = fx_material(&f);
     nwarn = 0;
     NEAR(want[i], render_material_displacement_bound(m, NULL), 1e-4);
     assert_int_equal(i == 5, nwarn);
     RiAttributeEnd();
-    ri_state_unref(st);
-  }
+    }
   /* a rotation stretches nothing; a non-uniform scale by its largest factor */
   RiAttributeBegin();
   RtFloat r = 1;
@@ -569,11 +558,9 @@ static void test_displacement_bound(void **state)
   RiScale(1, 4, 0.5f);
   RiAttribute("displacementbound", "sphere", &r, RI_NULL);
   RiDisplacement("t_disp", RI_NULL);
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(f.s, st, &f.cam);
+  render_material *m = fx_material(&f);
   NEAR(4, render_material_displacement_bound(m, NULL), 1e-4);
   RiAttributeEnd();
-  ri_state_unref(st);
   fx_finish(&f);
 }
 
@@ -584,11 +571,10 @@ static void test_primvars(void **state)
   fx_init(&f);
   RiAttributeBegin();
   RiSurface("t_pv", RI_NULL);
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(f.s, st, &f.cam);
+  render_material *m = fx_material(&f);
   assert_int_equal(1, render_material_var(m, "myvar"));
   assert_int_equal(0, render_material_var(m, "nosuch"));
-  render_shade_thread *t = render_shade_thread_create(f.s);
+  render_shade_thread *t = f.t;
   tgrid tg;
   tg_init(&tg, 4, 3);
   int n = tg.g.n;
@@ -611,9 +597,7 @@ static void test_primvars(void **state)
   assert_int_equal(0, render_material_shade(m, t, &tg.g));
   for (int k = 0; k < n; k++) NEAR(7, tg.g.aov[A_SEEN][k], 0);
   tg_finish(&tg);
-  render_shade_thread_destroy(t);
   RiAttributeEnd();
-  ri_state_unref(st);
   fx_finish(&f);
 }
 
@@ -622,17 +606,14 @@ static void test_aov_globals(void **state)
   (void)state;
   fixture f;
   fx_init(&f);
-  char *keep[A_COUNT];
-  memcpy(keep, f.opt.aov_name, sizeof keep);
   f.opt.aov_name[A_PW] = "Ci";
   f.opt.aov_name[A_PO] = "N";
   f.opt.aov_name[A_SEEN] = "nosuch";
   RiAttributeBegin();
   RiSurface("constant", RI_NULL);
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(f.s, st, &f.cam);
+  render_material *m = fx_material(&f);
   assert_true(render_material_needs(m) & (1u << SLVM_G_N)); /* asked for by the frame */
-  render_shade_thread *t = render_shade_thread_create(f.s);
+  render_shade_thread *t = f.t;
   tgrid tg;
   tg_init(&tg, 3, 3);
   assert_int_equal(0, render_material_shade(m, t, &tg.g));
@@ -642,11 +623,8 @@ static void test_aov_globals(void **state)
     NEAR(tg.g.N[k], tg.g.aov[A_PO][k], 0);
   }
   for (int k = 0; k < n; k++) NEAR(0, tg.g.aov[A_SEEN][k], 0);
-  memcpy(f.opt.aov_name, keep, sizeof keep);
   tg_finish(&tg);
-  render_shade_thread_destroy(t);
   RiAttributeEnd();
-  ri_state_unref(st);
   fx_finish(&f);
 }
 
@@ -660,10 +638,9 @@ static void test_fog(void **state)
   RtColor bg = {0, 0, 1};
   RiAtmosphere("fog", "distance", &dist, "background", bg, RI_NULL);
   RiSurface("constant", RI_NULL);
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(f.s, st, &f.cam);
+  render_material *m = fx_material(&f);
   assert_true(render_material_needs(m) & (1u << SLVM_G_I));
-  render_shade_thread *t = render_shade_thread_create(f.s);
+  render_shade_thread *t = f.t;
   tgrid tg;
   tg_init(&tg, 4, 4);
   assert_int_equal(0, render_material_shade(m, t, &tg.g));
@@ -677,9 +654,7 @@ static void test_fog(void **state)
     }
   }
   tg_finish(&tg);
-  render_shade_thread_destroy(t);
   RiAttributeEnd();
-  ri_state_unref(st);
   assert_int_equal(0, nwarn);
   fx_finish(&f);
 }
@@ -735,30 +710,25 @@ static void test_errors(void **state)
   RiAttributeBegin();
   RtFloat one = 1;
   RiSurface("t_fail", "uniform float nosuch", &one, RI_NULL);
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(f.s, st, &f.cam);
+  render_material *m = fx_material(&f);
   assert_int_equal(1, nwarn); /* the unknown parameter, named */
   assert_non_null(strstr(lastmsg, "nosuch"));
-  render_shade_thread *t = render_shade_thread_create(f.s);
+  render_shade_thread *t = f.t;
   tgrid tg;
   tg_init(&tg, 3, 3);
   assert_int_equal(-1, render_material_shade(m, t, &tg.g));
   check_headlight(&tg.g);
   RiAttributeBegin();
   RiTranslate(1, 0, 0); /* another snapshot, the same Surface call */
-  ri_state *st2 = ri_state_current();
-  render_material *m2 = render_material_get(f.s, st2, &f.cam);
+  render_material *m2 = fx_material(&f);
   assert_ptr_not_equal(m, m2);
   assert_int_equal(-1, render_material_shade(m2, t, &tg.g));
   RiAttributeEnd();
-  ri_state_unref(st2);
   assert_int_equal(-1, render_material_shade(m, t, &tg.g));
   assert_int_equal(2, nwarn); /* the run-time error, once for the instance */
   assert_non_null(strstr(lastmsg, "t_fail"));
   tg_finish(&tg);
-  render_shade_thread_destroy(t);
   RiAttributeEnd();
-  ri_state_unref(st);
   fx_finish(&f);
 }
 
@@ -776,13 +746,10 @@ static void test_undeclared_params(void **state)
       "  \"p\" [0 0 0] \"n\" [1]\n";
   RiAttributeBegin();
   assert_int_equal(RIE_NOERROR, ri_rib_read_memory(rib, sizeof rib - 1, "params.rib", 0));
-  ri_state *st = ri_state_current();
-  render_material *m = render_material_get(f.s, st, &f.cam);
-  render_shade_thread *t = render_shade_thread_create(f.s);
+  render_material *m = fx_material(&f);
+  render_shade_thread *t = f.t;
   tgrid tg;
   tg_init(&tg, 3, 2);
-  char *keep[A_COUNT];
-  memcpy(keep, f.opt.aov_name, sizeof keep);
   f.opt.aov_name[A_PW] = "otint";
   f.opt.aov_name[A_PO] = "op";
   f.opt.aov_name[A_SEEN] = "olabel";
@@ -801,11 +768,8 @@ static void test_undeclared_params(void **state)
   f.opt.aov_name[A_SEEN] = "on";
   assert_int_equal(0, render_material_shade(m, t, &tg.g));
   for (int k = 0; k < n; k++) NEAR(1, tg.g.aov[A_SEEN][k], 0);
-  memcpy(f.opt.aov_name, keep, sizeof keep);
   tg_finish(&tg);
-  render_shade_thread_destroy(t);
   RiAttributeEnd();
-  ri_state_unref(st);
   assert_int_equal(0, nwarn);
   fx_finish(&f);
 }
