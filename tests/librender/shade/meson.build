@@ -2,7 +2,7 @@
 # librender-shade, also in librender), with small test shaders compiled here.
 if is_variable('slc_exe') and is_variable('libslvm_dep') and is_variable('libri_dep') and is_variable('std_shader_slo')
   shade_test_slo = []
-  foreach s : ['t_spaces', 't_query', 't_msglight', 't_msgsurf', 't_disp', 't_pv', 't_fail', 't_painted', 't_params']
+  foreach s : ['t_spaces', 't_query', 't_msglight', 't_msgsurf', 't_disp', 't_pv', 't_fail', 't_params']
     shade_test_slo += custom_target('shade-test-' + s,
       input: s + '.sl',
       output: s + '.slo',

@@ -7,9 +7,9 @@
  * (0, 0, 3) in camera space seen along +z at x = (i + 0.5) / 32 - 1, y = 1 - (j + 0.5) / 32
  * (world space is camera space).  The same four lights (ambient, distant, point, spot)
  * light every ball; tiles: constant, matte, plastic, metal, shinymetal (environment map),
- * paintedplastic as t_painted (texture; see t_painted.sl), matte in fog, matte with
- * depthcue, plastic with bumpy displacement (the texture as bump map).  The "background"
- * imager fills what no ball covers.  The image is 8-bit PPM, values clamped, no gamma.
+ * paintedplastic (texture), matte in fog, matte with depthcue, plastic with bumpy
+ * displacement (the texture as bump map).  The "background" imager fills what no ball
+ * covers.  The image is 8-bit PPM, values clamped, no gamma.
  */
 #include "shade.h"
 
@@ -53,7 +53,7 @@ static void tile_setup(int k)
   case 2: RiSurface("plastic", "roughness", &rough, RI_NULL); break;
   case 3: RiSurface("metal", "roughness", &rough, RI_NULL); break;
   case 4: RiSurface("shinymetal", "texturename", &env, "Kr", &one, RI_NULL); break;
-  case 5: RiSurface("t_painted", "texturename", &checker, RI_NULL); break;
+  case 5: RiSurface("paintedplastic", "texturename", &checker, RI_NULL); break;
   case 6:
     RiAtmosphere("fog", "distance", &dist, "background", fogc, RI_NULL);
     RiSurface("matte", RI_NULL);

@@ -198,6 +198,12 @@ static void test_needs_and_cache(void **state)
   NEAR(0, render_material_displacement_bound(m, NULL), 0);
   RiAttributeEnd();
   ri_state_unref(st);
+  /* texture(name) reads s, t without saying so: paintedplastic gets them anyway */
+  RiAttributeBegin();
+  RiSurface("paintedplastic", RI_NULL);
+  uint32_t st_bits = 1u << SLVM_G_S | 1u << SLVM_G_T;
+  assert_int_equal(st_bits, render_material_needs(fx_material(&f)) & st_bits);
+  RiAttributeEnd();
   assert_int_equal(0, nwarn);
   fx_finish(&f);
 }
