@@ -602,11 +602,19 @@ float render_material_displacement_bound(const render_material *m, const double 
 
 /* ------------------------------------------------------------------ threads */
 
+/* Execs kept per instance and thread, for the last few grid sizes (least recently used
+   goes): an exec holds every register for n points, and the pipeline's grids change
+   size often.  One plastic sphere, 3 lights, 640x480: 1,416 execs made for 2,032 runs
+   with one per instance, 684 with four (shading CPU ~0.08 -> ~0.065 s); 10,000 spheres
+   of many sizes: 24,504 -> 23,280 for 36,004 runs (no measurable change). */
+#define SLOT_SIZES 4
+
 typedef struct slot {
   render_shade_thread *t;
   const shinst *si;
-  slvm_exec *ex; /* for grids of nu x nv */
-  int nu, nv;
+  slvm_exec *ex[SLOT_SIZES]; /* for grids of nu[k] x nv[k] */
+  int nu[SLOT_SIZES], nv[SLOT_SIZES];
+  unsigned long used[SLOT_SIZES]; /* when each was last used (the thread's clock) */
 } slot;
 
 struct render_shade_thread {
@@ -626,6 +634,7 @@ struct render_shade_thread {
   float *scratch;                         /* displacement: P before, normals */
   size_t nscratch;
   float zero3[3], ncomps, dtime;
+  unsigned long clock;                    /* counts exec_for calls (slot LRU) */
 };
 
 render_shade_thread *render_shade_thread_create(render_shaders *s)
@@ -642,7 +651,7 @@ void render_shade_thread_destroy(render_shade_thread *t)
   if (!t) return;
   for (int i = 0; i < t->nslots; i++)
     if (t->slots[i]) {
-      slvm_exec_destroy(t->slots[i]->ex);
+      for (int k = 0; k < SLOT_SIZES; k++) slvm_exec_destroy(t->slots[i]->ex[k]);
       free(t->slots[i]);
     }
   free(t->slots);
@@ -900,8 +909,15 @@ static slvm_exec *exec_for(render_shade_thread *t, const shinst *si, int nu, int
     sl->si = si;
     t->slots[si->id] = sl;
   }
-  if (sl->ex && sl->nu == nu && sl->nv == nv) return sl->ex;
-  slvm_exec_destroy(sl->ex);
+  int k = 0;
+  for (int j = 0; j < SLOT_SIZES; j++) {
+    if (sl->ex[j] && sl->nu[j] == nu && sl->nv[j] == nv) {
+      sl->used[j] = ++t->clock;
+      return sl->ex[j];
+    }
+    if (!sl->ex[j] || (sl->ex[k] && sl->used[j] < sl->used[k])) k = j; /* empty, or LRU */
+  }
+  slvm_exec_destroy(sl->ex[k]);
   slvm_host h;
   memset(&h, 0, sizeof h);
   h.user = sl;
@@ -920,9 +936,10 @@ static slvm_exec *exec_for(render_shade_thread *t, const shinst *si, int nu, int
   h.message = host_message;
   h.space = host_space;
   h.print = host_print;
-  sl->ex = slvm_exec_create(si->inst, &h, nu, nv);
-  sl->nu = nu, sl->nv = nv;
-  return sl->ex;
+  sl->ex[k] = slvm_exec_create(si->inst, &h, nu, nv);
+  sl->nu[k] = nu, sl->nv[k] = nv;
+  sl->used[k] = ++t->clock;
+  return sl->ex[k];
 }
 
 /* ------------------------------------------------------------------ running */
