@@ -39,3 +39,24 @@ if oiio_dep.found() and is_variable('libslvm_dep') and is_variable('slc_exe') an
       suite: ['librender', 'librender-texture'], timeout: 60)
   endforeach
 endif
+
+# The same through RIB and rendrib: the two-pass shadow scene (depth pass from the spot
+# light into "zfile", MakeShadow, shadowspot) and a textured floor (MakeTexture of a
+# checker oiiotool makes, TextureCoordinates, txplane).  They run in this folder: the RIBs
+# name their files (maps, pictures, images) relative to it, and "." finds the shaders.
+if is_variable('rendrib') and is_variable('texture_test_slo') and oiiotool.found()
+  texture_grid = custom_target('texture-grid', output: 'grid.tif',
+    command: [oiiotool, '--pattern',
+      'checker:width=16:height=16:color1=0.9,0.85,0.3:color2=0.15,0.3,0.7', '128x128', '3',
+      '--fill:color=0.9,0.1,0.1', '12x12+0+0', '-d', 'uint8', '-o', '@OUTPUT@'])
+  foreach name, rib : {'shadow': 'shadow', 'textured': 'plane'}
+    test('librender-texture-rib-' + rib, python3,
+      args: [golden_py, 'image', files('images/rib-' + rib + '.tif'),
+        meson.current_build_dir() / name + '.tif', '--fail', '0.02', '--failpercent', '0.5',
+        '--', rendrib, files('scenes/' + name + '.rib')],
+      workdir: meson.current_build_dir(),
+      depends: texture_test_slo + [texture_grid, std_shader_slo['ambientlight'],
+        std_shader_slo['matte'], std_shader_slo['distantlight']],
+      suite: ['librender', 'librender-texture'], timeout: 120)
+  endforeach
+endif
