@@ -205,6 +205,7 @@ typedef struct render_stats {
   long pieces, pieces_hidden, grids_hidden, grids_shaded;
   double t_process, t_shade; /* bound/split/dice (+ displacement) and shading, CPU s */
   size_t peak_grid_bytes;    /* most bytes held at once by pieces and grids */
+  size_t total_grid_bytes;   /* all the bytes they ever held (peak / total: how bounded) */
 } render_stats;
 void render_frame_stats(const render_frame *f, render_stats *st);
 
@@ -225,6 +226,7 @@ typedef struct render_settings {
   void (*grid_sink)(void *user, const render_grid *g);
   void *grid_sink_user;
   int sink_only;
+  render_stats *stats_out; /* when set, each frame's counts and times are copied there */
 } render_settings;
 
 /* Registers the "render" backend with libri (librender also does it when loaded).

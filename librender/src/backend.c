@@ -353,6 +353,7 @@ static void on_world_end(void *self, const ri_call *c)
   double t1 = now();
   if (rc && rc != RENDER_ENODISPLAY)
     render_msg(&b->opt, RENDER_ERROR, "the frame failed to render (error %d)", rc);
+  if (settings.stats_out) render_frame_stats(b->frame, settings.stats_out);
   if (settings.stats) {
     render_stats st;
     render_pipeline_stats ps;

@@ -52,7 +52,7 @@ struct render_frame {
   int nbx, nby, next_bucket, done_buckets, reported_pct;
   render_node ***roots; /* per bucket: the root nodes filed there */
   int *nroots, *caproots;
-  size_t bytes, peak_bytes; /* held by nodes and grids (under lock) */
+  size_t bytes, peak_bytes, total_bytes; /* held by nodes and grids (under lock) */
   pthread_mutex_t lock;
   pthread_cond_t changed; /* a node finished being processed or shaded */
   render_dm *dm;
@@ -295,6 +295,8 @@ enum { N_PIECE, N_BUSY, N_SPLIT, N_DICED, N_SHADING, N_SHADED, N_EMPTY };
 struct render_node {
   render_frame *f;
   int state;          /* N_* */
+  int result;         /* what process / shade made of it: published when the call returns,
+                         so no other thread acts on a node still being worked on */
   int fp[4];          /* buckets bx0 bx1 by0 by1 */
   uint8_t *bits;      /* per footprint bucket (row-major in fp): still to pass it */
   int refs;           /* bits set */
@@ -348,6 +350,7 @@ static void bytes_add(render_frame *f, render_node *n, size_t b)
 {
   n->bytes += b;
   f->bytes += b;
+  f->total_bytes += b;
   if (f->bytes > f->peak_bytes) f->peak_bytes = f->bytes;
 }
 
@@ -548,7 +551,7 @@ int render_node_split(render_node *n, int nparts, void *const *parts, const floa
   n->kids = kids;
   n->nkids = nk;
   if (kids) bytes_add(f, n, sizeof *kids * (nparts > 0 ? nparts : 1));
-  n->state = N_SPLIT;
+  n->result = N_SPLIT;
   pthread_mutex_unlock(&f->lock);
   return rc;
 }
@@ -562,13 +565,13 @@ int render_node_dice(render_node *n, int nu, int nv, const float *P, const float
   pthread_mutex_lock(&f->lock);
   if (g) {
     n->g = g;
-    n->state = N_DICED;
+    n->result = N_DICED;
     memcpy(n->bound, g->bound, sizeof n->bound);
     bytes_add(f, n, grid_bytes(f, g));
     f->stats.grids++;
     f->stats.micropolygons += (long)(nu - 1) * (nv - 1);
   } else {
-    n->state = N_EMPTY;
+    n->result = N_EMPTY;
   }
   pthread_mutex_unlock(&f->lock);
   return err;
@@ -585,7 +588,7 @@ int render_node_shaded(render_node *n, const render_grid *rg)
   pthread_mutex_lock(&f->lock);
   bytes_add(f, n, grid_bytes(f, n->g) - before);
   if (rc == RENDER_OK) {
-    n->state = N_SHADED;
+    n->result = N_SHADED;
     f->stats.grids_shaded++;
   }
   pthread_mutex_unlock(&f->lock);
@@ -1052,6 +1055,7 @@ static int bucket_nodes(worker *w, int bi)
       int st = n->state;
       if ((st == N_PIECE || st == N_DICED) && f->have_pipe) {
         n->state = st == N_PIECE ? N_BUSY : N_SHADING;
+        n->result = N_EMPTY; /* unless the call says otherwise */
         void *piece = n->piece;
         pthread_mutex_unlock(&f->lock);
         double t0 = now();
@@ -1061,7 +1065,7 @@ static int bucket_nodes(worker *w, int bi)
         if (st == N_PIECE) w->st.t_process += t1 - t0;
         else w->st.t_shade += t1 - t0;
         pthread_mutex_lock(&f->lock);
-        if (n->state == N_BUSY || n->state == N_SHADING) n->state = N_EMPTY;
+        n->state = n->result;
         if (n->state == N_SHADED || n->state == N_EMPTY) {
           /* the piece is done with (its grid has the colours) */
           if (n->piece && f->pipe.release) f->pipe.release(f->pipe.user, n->piece);
@@ -1275,6 +1279,7 @@ int render_frame_finish(render_frame *f)
   }
   free(ws), free(th);
   f->stats.peak_grid_bytes = f->peak_bytes;
+  f->stats.total_grid_bytes = f->total_bytes;
   rc = f->error;
   if (f->dm) {
     int rc2 = render_dm_close(f->dm);

@@ -644,7 +644,8 @@ static int measure(const render_pipeline *pl, const piece *pc, int end, double *
     float *q = P + 3 * i, r[3];
     ok[i] = isfinite(q[0]) && isfinite(q[1]) && isfinite(q[2]) && q[2] >= cam->near_clip &&
             render_camera_project(cam, q, r) && isfinite(r[0]) && isfinite(r[1]);
-    if (isfinite(q[2]) && q[2] < cam->near_clip) *behind = 1;
+    /* (only a perspective projection explodes there; orthographic grids are clipped) */
+    if (persp && isfinite(q[2]) && q[2] < cam->near_clip) *behind = 1;
     if (ok[i]) {
       any = 1;
       S[i] = persp ? scale / q[2] : scale;

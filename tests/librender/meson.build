@@ -78,6 +78,12 @@ if is_variable('rendrib')
       c_args: ['-DRECORDER_DIR="' + meson.current_build_dir() + '"'],
       dependencies: [librender_dep, libri_dep, test_common_dep]),
     depends: d_recorder, suite: 'librender', timeout: 120)
+  # the pipeline: bounded memory over 100,000 spheres, threads, back faces, variables
+  test('librender-pipeline',
+    executable('test_render_pipeline', 'test_pipeline.c',
+      c_args: ['-DRECORDER_DIR="' + meson.current_build_dir() + '"'],
+      dependencies: [librender_dep, libri_dep, test_common_dep]),
+    depends: d_recorder, suite: 'librender', timeout: 300)
 endif
 
 # rendrib: a golden image (looked at before it was committed), and -t 1 / -t 2 identical.
