@@ -42,7 +42,7 @@ void render_surface_end(render_surface *r);
  * Per frame:
  *   s = render_shaders_create(searchpath, &opt);  render_shaders_textures(s, tex);
  *   per rendering thread: t = render_shade_thread_create(s)
- *   per primitive (anywhere, but see render_material_get on references):
+ *   per primitive (any thread):
  *     m = render_material_get(s, state, cam)
  *     need = render_material_needs(m);  for each primitive variable pv of the request:
  *       if (render_material_var(m, pv->name)) interpolate it onto the grids
@@ -64,7 +64,8 @@ void render_surface_end(render_surface *r);
  *   time shaded at.  obj_to_cam: the primitive's object -> camera at that time ("object"
  *   space; NULL: the snapshot's CTM).  npv / pv_name / pv_ncomp / pv_data: the primitive
  *   variables render_material_var asked for, interpolated to the grid (pv_ncomp floats per
- *   point, SoA; a variable whose size differs from the shader parameter's is ignored).
+ *   point, SoA; points, vectors and normals in camera space; a variable whose size
+ *   differs from the shader parameter's is ignored).
  *   aov[k]: opt.aov_size[k] x n floats for each output variable the frame wants (NULL:
  *   not wanted).  sides: Sides (1 or 2).  Globals not in needs are never read.
  *
