@@ -7,12 +7,18 @@
  * read by the one parser (slvm_proto_parse); the word after the return type
  * is the C symbol of the method.
  *
- * Policy: a library stays open while a shader that uses it is loaded; its
- * init runs once when the call is resolved (ctx 0) and its cleanup when the
- * shader is destroyed.  The method runs per point when anything varies.
+ * Policy: a library stays open while a shader that uses it is loaded.  Its
+ * init runs once per thread that calls the method, before that thread's
+ * first call, with ctx = the thread's index (0, 1, ... in the order threads
+ * first call a DSO), and each thread's method calls get that thread's
+ * initdata: per-thread state needs no locks (spec/plugin-interfaces.md, "Init
+ * / cleanup and threads").  Cleanup runs once per initialised thread when
+ * the shader is destroyed.  The method runs per point when anything varies.
  */
 #include <dirent.h>
 #include <dlfcn.h>
+#include <pthread.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,9 +29,69 @@
 
 typedef struct slvm_dso_fn {
     slvm_shadeop_method method;
+    slvm_shadeop_init init;       /* NULL: none (initdata stays NULL) */
     slvm_shadeop_cleanup cleanup;
-    void *initdata;
+    pthread_mutex_t lock;         /* guards the per-thread arrays */
+    void **initdata;              /* [ctx]: that thread's init result */
+    unsigned char *inited;        /* [ctx]: init has run for that thread */
+    int nctx;                     /* room in both arrays */
 } slvm_dso_fn;
+
+/* The calling thread's index for init(ctx): given on its first DSO call. */
+static pthread_key_t ctx_key;
+static pthread_once_t ctx_once = PTHREAD_ONCE_INIT;
+static pthread_mutex_t ctx_lock = PTHREAD_MUTEX_INITIALIZER;
+static int ctx_key_ok, ctx_next;
+
+static void ctx_key_init(void) { ctx_key_ok = pthread_key_create(&ctx_key, NULL) == 0; }
+
+static int thread_ctx(void)
+{
+    pthread_once(&ctx_once, ctx_key_init);
+    if (!ctx_key_ok)
+        return 0;
+    intptr_t v = (intptr_t)pthread_getspecific(ctx_key);
+    if (v)
+        return (int)(v - 1);
+    pthread_mutex_lock(&ctx_lock);
+    int c = ctx_next++;
+    pthread_mutex_unlock(&ctx_lock);
+    pthread_setspecific(ctx_key, (void *)(intptr_t)(c + 1));
+    return c;
+}
+
+/* This thread's initdata of fn, running init first when this thread has not
+   yet: NULL on no init (and when init returned NULL). */
+static void *thread_initdata(slvm_dso_fn *fn)
+{
+    if (!fn->init)
+        return NULL;
+    int ctx = thread_ctx();
+    void *d = NULL;
+    pthread_mutex_lock(&fn->lock);
+    if (ctx >= fn->nctx) {
+        int n = ctx + 8;
+        void **a = realloc(fn->initdata, (size_t)n * sizeof *a);
+        unsigned char *b = a ? realloc(fn->inited, (size_t)n) : NULL;
+        if (a)
+            fn->initdata = a;
+        if (!b) {
+            pthread_mutex_unlock(&fn->lock);
+            return NULL;
+        }
+        fn->inited = b;
+        for (int i = fn->nctx; i < n; i++)
+            fn->initdata[i] = NULL, fn->inited[i] = 0;
+        fn->nctx = n;
+    }
+    if (!fn->inited[ctx]) {
+        fn->inited[ctx] = 1;
+        fn->initdata[ctx] = fn->init(ctx, NULL);
+    }
+    d = fn->initdata[ctx];
+    pthread_mutex_unlock(&fn->lock);
+    return d;
+}
 
 struct slvm_dso_lib {
     void *handle;
@@ -212,7 +278,7 @@ static int resolve_one(const char *path, void *arg)
                 c->failed = 1;
                 break;
             }
-            fn->initdata = in(0, NULL);
+            fn->init = in;   /* run per thread at its first call (thread_initdata) */
         }
         if (t[i].cleanup && t[i].cleanup[0]) {
             *(void **)&fn->cleanup = dlsym(h, t[i].cleanup);
@@ -224,6 +290,7 @@ static int resolve_one(const char *path, void *arg)
                 break;
             }
         }
+        pthread_mutex_init(&fn->lock, NULL);
         lib->handle = h;
         lib->fns = fn;
         lib->nfns = 1;
@@ -259,9 +326,15 @@ void slvm_dso_free(struct slvm_dso_lib *libs)
 {
     while (libs) {
         struct slvm_dso_lib *next = libs->next;
-        for (int i = 0; i < libs->nfns; i++)
-            if (libs->fns[i].cleanup)
-                libs->fns[i].cleanup(libs->fns[i].initdata);
+        for (int i = 0; i < libs->nfns; i++) {
+            slvm_dso_fn *fn = &libs->fns[i];
+            for (int c = 0; c < fn->nctx; c++)
+                if (fn->inited[c] && fn->cleanup)
+                    fn->cleanup(fn->initdata[c]);
+            free(fn->initdata);
+            free(fn->inited);
+            pthread_mutex_destroy(&fn->lock);
+        }
         free(libs->fns);
         dlclose(libs->handle);
         free(libs);
@@ -274,7 +347,8 @@ void slvm_dso_free(struct slvm_dso_lib *libs)
 void slvm_dso_call(slvm_exec *ex, const slvm_call *c, slvm_val *ret, const slvm_val *args,
                    int nargs)
 {
-    const slvm_dso_fn *fn = c->dso;
+    slvm_dso_fn *fn = c->dso;
+    void *initdata = thread_initdata(fn);
     int n = ex->n;
     int vary = ret->varying;
     for (int k = 0; k < nargs; k++)
@@ -309,7 +383,7 @@ void slvm_dso_call(slvm_exec *ex, const slvm_call *c, slvm_val *ret, const slvm_
                 argv[k] = buf[k];
             }
         }
-        fn->method(fn->initdata, nargs + 1, argv);
+        fn->method(initdata, nargs + 1, argv);
         for (int k = 0; k <= nargs; k++) {
             int out = k == 0 || (k - 1 < c->p.nargs && c->p.args[k - 1].is_output);
             slvm_val *v = (slvm_val *)vals[k];

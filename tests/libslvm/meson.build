@@ -70,3 +70,12 @@ if is_variable('libslc_dep')
       dependencies: [libslc_dep, libslvm_dep, test_common_dep, m_dep, thread_dep]),
     suite: 'libslvm', timeout: 60)
 endif
+# DSO init per thread (dso.c): a test shadeop answering the ctx of its initdata.
+if is_variable('slvm_shadeop_dir')
+  slvm_ctx_shadeop = shared_module('ctx_shadeop', 'ctx_shadeop.c', name_prefix: '',
+    include_directories: slvm_public_inc)
+  test('test_dso_threads', executable('test_dso_threads', 'test_dso_threads.c',
+      dependencies: [libslvm_dep, test_common_dep, thread_dep, dependency('dl', required: false)]),
+    args: [meson.current_build_dir()],
+    depends: [slvm_ctx_shadeop], suite: 'libslvm', timeout: 60)
+endif
