@@ -453,23 +453,46 @@ static int first_corner(const sd_mesh *m, int f)
 /* How a corner of a face can sit in a B-spline patch: smooth interior of valence 4, on a
    boundary with 3 edges (the boundary ones sharp, the third smooth), or a corner of a
    boundary (2 edges, 1 face, a sharp corner).  -1: none of these. */
-enum { CORNER_INTERIOR, CORNER_BOUNDARY, CORNER_CORNER };
+enum { CORNER_INTERIOR, CORNER_BOUNDARY, CORNER_CORNER, CORNER_CREASE };
+
+/* Sharpness from which a crease counts as infinitely sharp for a mirrored patch: it would
+   only round off below 1/2^8 of the face. */
+#define SHARP_MIRROR 8.0f
+
 static int corner_kind(const sd_mesh *m, int v)
 {
   int ne = m->vestart[v + 1] - m->vestart[v], nf = m->vfstart[v + 1] - m->vfstart[v];
+  int nsharp = 0, sharp[2] = {-1, -1};
   for (int j = m->vestart[v]; j < m->vestart[v + 1]; j++) {
     int e = m->vedge[j];
-    if (m->enf[e] > 2 || (m->enf[e] == 2 && m->esharp[e] > 0))
+    if (m->enf[e] > 2)
       return -1;
+    if (m->enf[e] == 2 && m->esharp[e] > 0) {
+      if (m->esharp[e] < SHARP_MIRROR || nsharp == 2)
+        return -1;
+      sharp[nsharp++] = e;
+    }
   }
   for (int j = m->vfstart[v]; j < m->vfstart[v + 1]; j++)
     if (face_n(m, m->vface[j]) != 4)
       return -1;
-  if (ne == 4 && nf == 4 && m->vsharp[v] == 0)
+  if (m->vsharp[v] != 0 && !(ne == 2 && nf == 1 && m->vsharp[v] >= SHARP_INF))
+    return -1;
+  if (nsharp == 2 && ne == 4 && nf == 4) {
+    /* a straight crease: its two edges share no face */
+    int fa[2] = {m->ef[2 * sharp[0]], m->ef[2 * sharp[0] + 1]};
+    for (int k = 0; k < 2; k++)
+      if (m->ef[2 * sharp[1]] == fa[k] || m->ef[2 * sharp[1] + 1] == fa[k])
+        return -1;
+    return CORNER_CREASE;
+  }
+  if (nsharp)
+    return -1;
+  if (ne == 4 && nf == 4)
     return CORNER_INTERIOR;
-  if (ne == 3 && nf == 2 && m->vsharp[v] == 0)
+  if (ne == 3 && nf == 2)
     return CORNER_BOUNDARY;
-  if (ne == 2 && nf == 1 && m->vsharp[v] >= SHARP_INF)
+  if (ne == 2 && nf == 1)
     return CORNER_CORNER;
   return -1;
 }
@@ -485,9 +508,10 @@ static int regular_grid(const sd_mesh *m, int f, int g[16])
   if (face_n(m, f) != 4)
     return 0;
   int base = m->fstart[f], k0 = first_corner(m, f), c[4];
+  int kind[4];
   for (int i = 0; i < 4; i++) {
     c[i] = m->fv[base + (k0 + i) % 4];
-    if (corner_kind(m, c[i]) < 0)
+    if ((kind[i] = corner_kind(m, c[i])) < 0)
       return 0;
   }
   for (int i = 0; i < 16; i++)
@@ -527,6 +551,26 @@ static int regular_grid(const sd_mesh *m, int f, int g[16])
     int kd = corner_of(m, d, v);
     g[(y + dv[i]) * 4 + x + du[i]] = m->fv[m->fstart[d] + (kd + 2) % 4];
   }
+  /* beyond an (infinitely) sharp crease along an edge of the face the surface does not see
+     the other side: that row or column is mirrored like a boundary's */
+  for (int i = 0; i < 4; i++) {
+    if (kind[i] != CORNER_CREASE)
+      continue;
+    int v = c[i], x = at[i][0], y = at[i][1], along_u = -1;
+    for (int j = m->vestart[v]; j < m->vestart[v + 1]; j++) {
+      int e = m->vedge[j], o = other_end(m, e, v);
+      if (m->esharp[e] > 0 && o == c[i ^ 1]) along_u = 1;
+      if (m->esharp[e] > 0 && o == c[3 - i]) along_u = 0;
+    }
+    if (along_u < 0)
+      return 0; /* the crease only touches the face at this corner */
+    for (int k = 0; k < 4; k++) {
+      if (along_u)
+        g[(y + dv[i]) * 4 + k] = -1;
+      else
+        g[k * 4 + x + du[i]] = -1;
+    }
+  }
   /* a missing point must lie in a whole missing outer row or column */
   int rowmiss[4] = {0}, colmiss[4] = {0};
   for (int j = 0; j < 4; j++)
@@ -554,21 +598,23 @@ static void grid_points(const sd_mesh *m, const int g[16], float *out)
   for (int q = 0; q < 16; q++)
     if (g[q] >= 0)
       memcpy(out + (size_t)q * dim, m->vd + (size_t)g[q] * dim, sizeof(float) * (size_t)dim);
-  for (int j = 1; j <= 2; j++)
+  /* a missing outer row (column) is one whose inner points are missing */
+  int rowmiss[4] = {g[1] < 0, 0, 0, g[13] < 0}, colmiss[4] = {g[4] < 0, 0, 0, g[7] < 0};
+  for (int j = 0; j < 4; j++) /* columns first, in the rows that are there */
     for (int side = 0; side < 2; side++) {
       int i = side ? 3 : 0, in1 = side ? 2 : 1, in2 = side ? 1 : 2;
-      if (g[j * 4 + i] >= 0)
+      if (!colmiss[i] || rowmiss[j])
         continue;
       float *o = out + (size_t)(j * 4 + i) * dim;
       const float *a = out + (size_t)(j * 4 + in1) * dim, *b = out + (size_t)(j * 4 + in2) * dim;
       for (int k = 0; k < dim; k++)
         o[k] = 2 * a[k] - b[k];
     }
-  for (int side = 0; side < 2; side++) {
+  for (int side = 0; side < 2; side++) { /* then the missing rows, whole */
     int j = side ? 3 : 0, in1 = side ? 2 : 1, in2 = side ? 1 : 2;
+    if (!rowmiss[j])
+      continue;
     for (int i = 0; i < 4; i++) {
-      if (g[j * 4 + i] >= 0)
-        continue;
       float *o = out + (size_t)(j * 4 + i) * dim;
       const float *a = out + (size_t)(in1 * 4 + i) * dim, *b = out + (size_t)(in2 * 4 + i) * dim;
       for (int k = 0; k < dim; k++)

@@ -270,6 +270,45 @@ static void test_boundary_patches(void **state)
   fake_end();
 }
 
+/* A straight crease (sharpness 10) across a 6 x 6 grid: the faces on both sides are single
+   B-spline pieces with the far side mirrored (9 pieces, no refinement); both sides meet on
+   the crease curve, and a crease vertex's limit is (a + 4 v + b) / 6 along the crease. */
+static void test_straight_crease(void **state)
+{
+  (void)state;
+  fake_begin();
+  float z[36];
+  char rib[8192];
+  int n = snprintf(rib, sizeof rib, "SubdivisionMesh \"catmull-clark\" [");
+  for (int f = 0; f < 25; f++)
+    n += snprintf(rib + n, sizeof rib - n, "4 ");
+  n += snprintf(rib + n, sizeof rib - n, "] [");
+  for (int j = 0; j < 5; j++)
+    for (int i = 0; i < 5; i++)
+      n += snprintf(rib + n, sizeof rib - n, "%d %d %d %d ", j * 6 + i, j * 6 + i + 1,
+                    (j + 1) * 6 + i + 1, (j + 1) * 6 + i);
+  n += snprintf(rib + n, sizeof rib - n, "] [\"crease\"] [6 1] [12 13 14 15 16 17] [10] \"P\" [");
+  for (int v = 0; v < 36; v++) {
+    z[v] = (float)((v * 37 % 11) - 5) / 5.0f;
+    n += snprintf(rib + n, sizeof rib - n, "%d %d %.9g ", v % 6, v / 6, (double)z[v]);
+  }
+  snprintf(rib + n, sizeof rib - n, "]\n");
+  fake_rib(rib);
+  assert_int_equal(fake.nri + fake.nerrors, 0);
+  assert_int_equal(fake.npieces, 9);
+  float P[3], Q[3];
+  eval_at(2 * 5 + 2, 0, 0, P); /* face (2,2)'s corner (0,0): vertex 14, on the crease */
+  assert_float_equal(P[2], (z[13] + 4 * z[14] + z[15]) / 6, 1e-6);
+  for (int fi = 1; fi <= 3; fi++)
+    for (int q = 0; q <= 4; q++) {
+      eval_at(1 * 5 + fi, q / 4.0f, 1, P); /* face (fi,1)'s top edge: the crease */
+      eval_at(2 * 5 + fi, q / 4.0f, 0, Q); /* face (fi,2)'s bottom edge: the crease */
+      for (int c = 0; c < 3; c++)
+        assert_float_equal(P[c], Q[c], 1e-6);
+    }
+  fake_end();
+}
+
 /* Creases around the cube's top face: sharp (10) gives the crease's B-spline, corners at
    (a + 4 v + b) / 6 and the edge middle at (p-1 + 23 p0 + 23 p1 + p2) / 48; 0.5 lies
    between smooth and sharp.  A corner tag keeps its vertex. */
@@ -538,6 +577,7 @@ int main(void)
     cmocka_unit_test(test_interpolate_boundary),
     cmocka_unit_test(test_boundary_patches),
     cmocka_unit_test(test_creases),
+    cmocka_unit_test(test_straight_crease),
     cmocka_unit_test(test_hole),
     cmocka_unit_test(test_ngons),
     cmocka_unit_test(test_bilinear_scheme),
