@@ -187,6 +187,36 @@ static inline void bi_vputm(const bi_view *w, int i, const float m[16])
         w->c[k][i * w->st] = m[k];
 }
 
+/* Points i0 .. i0+m-1 of a component (stride st: 1 varying, 0 uniform)
+   into dst[0..m-1]: the batch kernels' gather. */
+static inline void bi_gather(float *dst, const float *src, int st, int i0, int m)
+{
+    if (st)
+        memcpy(dst, src + i0, (size_t)m * sizeof *dst);
+    else
+        for (int j = 0; j < m; j++)
+            dst[j] = src[0];
+}
+
+/* src[0..m-1] into points i0.. of a result component, where mask is on
+   (mask NULL: every point). */
+static inline void bi_scatter(float *dst, const float *src, int i0, int m,
+                              const unsigned char *mask)
+{
+    if (!mask) {
+        memcpy(dst + i0, src, (size_t)m * sizeof *dst);
+        return;
+    }
+    for (int j = 0; j < m; j++)
+        dst[i0 + j] = mask[i0 + j] ? src[j] : dst[i0 + j];
+}
+
+/* The mask a wrapper writes ret under: NULL when every point is written. */
+static inline const unsigned char *bi_wmask(const slvm_exec *ex, const slvm_val *ret)
+{
+    return !ret->varying || ex->all_on ? NULL : ex->mask;
+}
+
 /* A triple argument read at point i into v[3]. */
 static inline void bi_get3(const slvm_exec *ex, const slvm_val *a, int i, float v[3])
 {

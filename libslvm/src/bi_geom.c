@@ -6,6 +6,12 @@
  * treats a zero dot product as "already facing", refract returns 0 on total
  * internal reflection.
  */
+/* The batch loops must vectorise: -O2's "very cheap" cost model refuses
+   loops that need a run-time alias check (see exec.c). */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("tree-vectorize", "vect-cost-model=dynamic")
+#endif
+
 #include "bi.h"
 
 static float dot3(const float a[3], const float b[3])
@@ -13,21 +19,67 @@ static float dot3(const float a[3], const float b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-void slvm_k_normalize(const float v[3], float r[3])
+/* The tiny or huge case of slvm_k_normalize, in double so nothing
+   underflows to 0 or overflows to inf. */
+static void normalize_wide(float fx, float fy, float fz, float r[3])
 {
-    float l2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-    double x, y, z, l;
-    if (l2 > 1e-30f && l2 < 1e30f) { /* the usual case, in float */
-        float k = 1.0f / sqrtf(l2);
-        r[0] = v[0] * k, r[1] = v[1] * k, r[2] = v[2] * k;
-        return;
-    }
-    /* tiny or huge: in double, so no underflow to 0 or overflow to inf */
-    x = v[0], y = v[1], z = v[2], l = sqrt(x * x + y * y + z * z);
+    double x = fx, y = fy, z = fz, l = sqrt(x * x + y * y + z * z);
     if (l > 0.0 && l < HUGE_VAL) {
         r[0] = (float)(x / l), r[1] = (float)(y / l), r[2] = (float)(z / l);
     } else {
         r[0] = r[1] = r[2] = 0.0f;
+    }
+}
+
+/* GCC's SLP vectoriser reads v[0] and v[1] as one 8-byte load (for the
+   double conversion), and a load spanning two 4-byte stores the caller
+   just made is not forwarded: a stall of ~20 cycles on every call, which
+   made this ~20 ns.  Scalar loads here. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC push_options
+#pragma GCC optimize("no-tree-slp-vectorize")
+#endif
+void slvm_k_normalize(const float v[3], float r[3])
+{
+    float x = v[0], y = v[1], z = v[2], l2 = x * x + y * y + z * z;
+    if (l2 > 1e-30f && l2 < 1e30f) { /* the usual case, in float */
+        float k = 1.0f / sqrtf(l2);
+        r[0] = x * k, r[1] = y * k, r[2] = z * k;
+        return;
+    }
+    normalize_wide(x, y, z, r);
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC pop_options
+#endif
+
+SLVM_WIDE void slvm_k_normalize_n(float *x, float *y, float *z, int n)
+{
+    float l2[SLVM_CHUNK], s[SLVM_CHUNK];
+    for (int i0 = 0; i0 < n; i0 += SLVM_CHUNK) {
+        int m = n - i0 < SLVM_CHUNK ? n - i0 : SLVM_CHUNK, slow = 0;
+        float *px = x + i0, *py = y + i0, *pz = z + i0;
+        for (int j = 0; j < m; j++) {
+            l2[j] = px[j] * px[j] + py[j] * py[j] + pz[j] * pz[j];
+            s[j] = l2[j];
+        }
+        slvm_k_sqrt_n(s, m);
+        /* slvm_k_normalize's float case; the others are left for below */
+        for (int j = 0; j < m; j++) {
+            int ok = l2[j] > 1e-30f && l2[j] < 1e30f;
+            float k = 1.0f / s[j];
+            slow |= !ok;
+            px[j] = ok ? px[j] * k : px[j];
+            py[j] = ok ? py[j] * k : py[j];
+            pz[j] = ok ? pz[j] * k : pz[j];
+        }
+        if (slow)
+            for (int j = 0; j < m; j++)
+                if (!(l2[j] > 1e-30f && l2[j] < 1e30f)) {
+                    float v[3] = {px[j], py[j], pz[j]};
+                    slvm_k_normalize(v, v);
+                    px[j] = v[0], py[j] = v[1], pz[j] = v[2];
+                }
     }
 }
 
@@ -193,16 +245,18 @@ void bi_distance(slvm_exec *ex, slvm_val *ret, const slvm_val *args, int nargs)
 
 void bi_normalize(slvm_exec *ex, slvm_val *ret, const slvm_val *args, int nargs)
 {
-    bi_view av[16];
-    bi_view rv = bi_view_of(ex, ret);
-    bi_views(ex, args, nargs, av);
+    bi_view a = bi_view_of(ex, &args[0]), r = bi_view_of(ex, ret);
+    const unsigned char *mask = bi_wmask(ex, ret);
+    int n = bi_n(ex, ret);
+    float v[3][SLVM_CHUNK];
     (void)nargs;
-    BI_FOR(ex, ret, i)
-    {
-        float v[3];
-        bi_vget(&av[0], i, v);
-        slvm_k_normalize(v, v);
-        bi_vput(&rv, i, v);
+    for (int i0 = 0; i0 < n; i0 += SLVM_CHUNK) {
+        int m = n - i0 < SLVM_CHUNK ? n - i0 : SLVM_CHUNK;
+        for (int c = 0; c < 3; c++)
+            bi_gather(v[c], a.c[c], a.st, i0, m);
+        slvm_k_normalize_n(v[0], v[1], v[2], m);
+        for (int c = 0; c < 3; c++)
+            bi_scatter(r.c[c], v[c], i0, m, mask);
     }
 }
 
@@ -238,6 +292,21 @@ void bi_rotate_p(slvm_exec *ex, slvm_val *ret, const slvm_val *args, int nargs)
     }
 }
 
+/* One chunk of faceforward: n flipped by the signs below; a zero reference
+   is replaced by n itself. */
+SLVM_WIDE static void ff_chunk(float n[3][SLVM_CHUNK], float I[3][SLVM_CHUNK], float r[3][SLVM_CHUNK], int m)
+{
+    for (int j = 0; j < m; j++) {
+        float rr = r[0][j] * r[0][j] + r[1][j] * r[1][j] + r[2][j] * r[2][j];
+        float rx = rr == 0.0f ? n[0][j] : r[0][j], ry = rr == 0.0f ? n[1][j] : r[1][j];
+        float rz = rr == 0.0f ? n[2][j] : r[2][j];
+        float di = I[0][j] * rx + I[1][j] * ry + I[2][j] * rz;
+        float dn = n[0][j] * rx + n[1][j] * ry + n[2][j] * rz;
+        float s = (-di < 0.0f ? -1.0f : 1.0f) * (dn < 0.0f ? -1.0f : 1.0f);
+        n[0][j] *= s, n[1][j] *= s, n[2][j] *= s;
+    }
+}
+
 /* faceforward(N, I [, Nref]): N flipped to face against I as seen from
    Nref (default Ng; N itself when Ng is not bound), the robust form
    sign(-I.Nref) * sign(N.Nref) * N with sign(0) = 1. */
@@ -249,18 +318,20 @@ void bi_faceforward(slvm_exec *ex, slvm_val *ret, const slvm_val *args, int narg
     const slvm_val *ref = nargs >= 3 ? &args[2] : slvm_exec_global(ex, SLVM_G_NG);
     if (ref && !ref->f)
         ref = NULL;
-    BI_FOR(ex, ret, i)
-    {
-        float n[3], I[3], nr[3], s;
-        bi_vget(&av[0], i, n);
-        bi_vget(&av[1], i, I);
-        if (ref)
-            bi_get3(ex, ref, i, nr);
-        if (!ref || dot3(nr, nr) == 0.0f) /* Ng unset: N is its own reference */
-            nr[0] = n[0], nr[1] = n[1], nr[2] = n[2];
-        s = (-dot3(I, nr) < 0.0f ? -1.0f : 1.0f) * (dot3(n, nr) < 0.0f ? -1.0f : 1.0f);
-        n[0] *= s, n[1] *= s, n[2] *= s;
-        bi_vput(&rv, i, n);
+    bi_view fv = ref ? bi_view_of(ex, ref) : av[0];
+    const unsigned char *mask = bi_wmask(ex, ret);
+    int n = bi_n(ex, ret);
+    float v[3][SLVM_CHUNK], I[3][SLVM_CHUNK], nr[3][SLVM_CHUNK];
+    for (int i0 = 0; i0 < n; i0 += SLVM_CHUNK) {
+        int m = n - i0 < SLVM_CHUNK ? n - i0 : SLVM_CHUNK;
+        for (int c = 0; c < 3; c++) {
+            bi_gather(v[c], av[0].c[c], av[0].st, i0, m);
+            bi_gather(I[c], av[1].c[c], av[1].st, i0, m);
+            bi_gather(nr[c], fv.c[c], fv.st, i0, m);
+        }
+        ff_chunk(v, I, nr, m);
+        for (int c = 0; c < 3; c++)
+            bi_scatter(rv.c[c], v[c], i0, m, mask);
     }
 }
 

@@ -51,6 +51,12 @@ float slvm_k_pow(float x, float y);
 /* 0 below lo, 1 at and above hi (so equal edges give a step), else the
    cubic t*t*(3-2t). */
 float slvm_k_smoothstep(float lo, float hi, float x);
+/* x[i] = sqrtf(x[i]) for i < n, bit for bit (IEEE sqrt is correctly
+   rounded), in the widest vectors the CPU has (SSE2, AVX, AVX-512, picked
+   at run time): compilers keep sqrtf a call under -fmath-errno, which stops
+   every loop around it from vectorising, so the batch kernels below gather
+   their squares into an array and take the roots here. */
+void slvm_k_sqrt_n(float *x, int n);
 
 /* ---- matrices (bi_matrix.c): row vectors, p' = p * M, row-major ---- */
 void slvm_m_identity(float m[16]);
@@ -73,6 +79,10 @@ void slvm_m_rotate(float angle, const float axis[3], float r[16]);
 /* ---- geometry (bi_geom.c) ---- */
 /* v / |v|, and 0 for a zero (or non-finite-length) vector. */
 void slvm_k_normalize(const float v[3], float r[3]);
+/* The same on n vectors in place, SoA (x[i], y[i], z[i]): bit for bit what
+   slvm_k_normalize gives each, in vector loops (the tiny or huge ones take
+   the scalar kernel). */
+void slvm_k_normalize_n(float *x, float *y, float *z, int n);
 /* Distance from q to the segment p0-p1. */
 float slvm_k_ptlined(const float p0[3], const float p1[3], const float q[3]);
 /* I - 2 (I.N) N; r may alias I. */

@@ -11,6 +11,11 @@
 
 #include <float.h>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define BI_X86 1
+#endif
+
 #define BI_PI 3.14159265358979323846
 
 float slvm_k_mod(float a, float b)
@@ -45,6 +50,54 @@ float slvm_k_smoothstep(float lo, float hi, float x)
         return 1.0f;
     t = (x - lo) / (hi - lo);
     return t * t * (3.0f - 2.0f * t);
+}
+
+#ifdef BI_X86
+/* One body per vector width; the tail (and all of x on other CPUs) goes
+   through sqrtf, which gives the same bits as the instruction. */
+__attribute__((target("avx512f"))) static void sqrt_avx512(float *x, int n)
+{
+    int i = 0;
+    for (; i + 16 <= n; i += 16)
+        _mm512_storeu_ps(x + i, _mm512_sqrt_ps(_mm512_loadu_ps(x + i)));
+    for (; i < n; i++)
+        x[i] = sqrtf(x[i]);
+}
+
+__attribute__((target("avx"))) static void sqrt_avx(float *x, int n)
+{
+    int i = 0;
+    for (; i + 8 <= n; i += 8)
+        _mm256_storeu_ps(x + i, _mm256_sqrt_ps(_mm256_loadu_ps(x + i)));
+    for (; i < n; i++)
+        x[i] = sqrtf(x[i]);
+}
+
+static void sqrt_sse2(float *x, int n)
+{
+    int i = 0;
+    for (; i + 4 <= n; i += 4)
+        _mm_storeu_ps(x + i, _mm_sqrt_ps(_mm_loadu_ps(x + i)));
+    for (; i < n; i++)
+        x[i] = sqrtf(x[i]);
+}
+#endif
+
+void slvm_k_sqrt_n(float *x, int n)
+{
+#ifdef BI_X86
+    /* __builtin_cpu_supports reads what libgcc's constructor found: a load
+       and a test per call, no state of our own to race on */
+    if (__builtin_cpu_supports("avx512f"))
+        sqrt_avx512(x, n);
+    else if (__builtin_cpu_supports("avx"))
+        sqrt_avx(x, n);
+    else
+        sqrt_sse2(x, n);
+#else
+    for (int i = 0; i < n; i++)
+        x[i] = sqrtf(x[i]);
+#endif
 }
 
 static float clamp1(float x)

@@ -279,7 +279,7 @@ static inline float *comp(const slvm_exec *ex, const slvm_val *v, int c)
 
 /* Generic copy of k floats-per-point blocks (MOV, GETC, AGET...): dst block
    from src block, src broadcast when uniform. */
-static void copy_block(slvm_exec *ex, float *dst, int dvar, const float *src, int svar)
+SLVM_WIDE static void copy_block(slvm_exec *ex, float *dst, int dvar, const float *src, int svar)
 {
     int n = ex->n;
     if (!dvar) {
@@ -524,6 +524,48 @@ int slvm_exec_lights(slvm_exec *ex, slvm_light **lights)
     return ex->nlights;
 }
 
+/* d = sign * (p - q) where run is on (p, q strides 1 varying, 0 uniform):
+   L of illuminate (Ps - pos) and solar (+-axis or -N, q = 0: exact). */
+SLVM_WIDE static void light_dir(float *d, const float *p, int sp, const float *q, int sq, float sign,
+                                const unsigned char *run, int n)
+{
+    if (sp && !sq) {
+        float q0 = q[0];
+        for (int i = 0; i < n; i++)
+            d[i] = run[i] ? sign * (p[i] - q0) : d[i];
+    } else if (sp && sq) {
+        for (int i = 0; i < n; i++)
+            d[i] = run[i] ? sign * (p[i] - q[i]) : d[i];
+    } else {
+        for (int i = 0; i < n; i++)
+            d[i] = run[i] ? sign * (p[0] - q[i * sq]) : d[i];
+    }
+}
+
+/* run[i] &= L within angle of the axis (cos cosang): L.A >= cos * |L||A|, a
+   zero L or axis counting as inside. */
+SLVM_WIDE static void light_cone(unsigned char *run, const float *L, const slvm_exec *ex,
+                                 const slvm_val *axis, float cosang, int n)
+{
+    const float *lx = L, *ly = L + n, *lz = L + 2 * n;
+    const float *ax = axis->f, *ay = comp(ex, axis, 1), *az = comp(ex, axis, 2);
+    if (!axis->varying) {
+        float x = ax[0], y = ay[0], z = az[0], aa = x * x + y * y + z * z;
+        for (int i = 0; i < n; i++) {
+            float d = lx[i] * x + ly[i] * y + lz[i] * z;
+            float len = sqrtf((lx[i] * lx[i] + ly[i] * ly[i] + lz[i] * lz[i]) * aa);
+            run[i] = run[i] && (len == 0.0f || d >= cosang * len);
+        }
+        return;
+    }
+    for (int i = 0; i < n; i++) {
+        float d = lx[i] * ax[i] + ly[i] * ay[i] + lz[i] * az[i];
+        float len = sqrtf((lx[i] * lx[i] + ly[i] * ly[i] + lz[i] * lz[i]) *
+                          (ax[i] * ax[i] + ay[i] * ay[i] + az[i] * az[i]));
+        run[i] = run[i] && (len == 0.0f || d >= cosang * len);
+    }
+}
+
 /* ILLUMNEXT: advances the top LOOP entry to the next light reaching a point. */
 static int illum_next(slvm_exec *ex, const uint32_t *a)
 {
@@ -550,20 +592,12 @@ static int illum_next(slvm_exec *ex, const uint32_t *a)
         if (l->ambient || (cat && !cat_match(cat, l->category)))
             continue;
         int any = 0;
-        int sa = axis && axis->varying ? 1 : 0;
-        for (int i = 0; i < n; i++) {
-            unsigned char r = e->b[i] && l->on[i];
-            if (r && cosang > -1.5f) {
-                float lx = l->L[i], ly = l->L[n + i], lz = l->L[2 * n + i];
-                float ax = axis->f[i * sa], ay = comp(ex, axis, 1)[i * sa],
-                      az = comp(ex, axis, 2)[i * sa];
-                float d = lx * ax + ly * ay + lz * az;
-                float len = sqrtf((lx * lx + ly * ly + lz * lz) * (ax * ax + ay * ay + az * az));
-                r = len == 0.0f || d >= cosang * len;
-            }
-            ex->run[i] = r;
-            any |= r;
-        }
+        for (int i = 0; i < n; i++)
+            ex->run[i] = e->b[i] && l->on[i];
+        if (cosang > -1.5f)
+            light_cone(ex->run, l->L, ex, axis, cosang, n);
+        for (int i = 0; i < n; i++)
+            any |= ex->run[i];
         if (!any)
             continue;
         e->cursor = j;
@@ -601,49 +635,25 @@ static int illuminate(slvm_exec *ex, const uint32_t *a, int solar)
     if (!e)
         return 0;
     slvm_val *L = &ex->gvals[SLVM_G_L];
-    const slvm_val *axis, *angle;
+    static const float zero = 0.0f;
     if (solar) {
-        axis = a[0] != SLO_NONE ? &V[a[0]] : NULL;
-        angle = NULL;
+        const slvm_val *axis = a[0] != SLO_NONE ? &V[a[0]] : NULL;
         const slvm_val *N = &ex->gvals[SLVM_G_N];
-        for (int c = 0; c < 3; c++) {
-            float *d = comp(ex, L, c);
-            const float *s = axis ? comp(ex, axis, c) : comp(ex, N, c);
-            int ss = axis ? axis->varying : N->varying;
-            float sign = axis ? 1.0f : -1.0f;
-            for (int i = 0; i < n; i++)
-                if (ex->run[i])
-                    d[i] = sign * s[i * ss];
-        }
+        const slvm_val *src = axis ? axis : N;
+        for (int c = 0; c < 3; c++)
+            light_dir(comp(ex, L, c), comp(ex, src, c), src->varying, &zero, 0, axis ? 1.0f : -1.0f,
+                      ex->run, n);
     } else {
         const slvm_val *pos = &V[a[0]];
         const slvm_val *Ps = &ex->gvals[SLVM_G_PS];
-        axis = a[1] != SLO_NONE ? &V[a[1]] : NULL;
-        angle = a[2] != SLO_NONE ? &V[a[2]] : NULL;
-        for (int c = 0; c < 3; c++) {
-            float *d = comp(ex, L, c);
-            const float *p = comp(ex, Ps, c), *q = comp(ex, pos, c);
-            int sp = Ps->varying, sq = pos->varying;
-            for (int i = 0; i < n; i++)
-                if (ex->run[i])
-                    d[i] = p[i * sp] - q[i * sq];
-        }
-        if (axis && angle) {
-            float ang = angle->f[0];
-            float cosang = cosf(ang);
-            int sa = axis->varying;
-            if (ang < 3.14159265f)
-                for (int i = 0; i < n; i++) {
-                    if (!ex->run[i])
-                        continue;
-                    float lx = L->f[i], ly = L->f[n + i], lz = L->f[2 * n + i];
-                    float ax = axis->f[i * sa], ay = comp(ex, axis, 1)[i * sa],
-                          az = comp(ex, axis, 2)[i * sa];
-                    float d = lx * ax + ly * ay + lz * az;
-                    float len = sqrtf((lx * lx + ly * ly + lz * lz) * (ax * ax + ay * ay + az * az));
-                    ex->run[i] = len == 0.0f || d >= cosang * len;
-                }
-        }
+        const slvm_val *axis = a[1] != SLO_NONE ? &V[a[1]] : NULL;
+        const slvm_val *angle = a[2] != SLO_NONE ? &V[a[2]] : NULL;
+        for (int c = 0; c < 3; c++)
+            light_dir(comp(ex, L, c), comp(ex, Ps, c), Ps->varying, comp(ex, pos, c), pos->varying,
+                      1.0f, ex->run, n);
+        /* the points outside the cone (an angle of PI or more: none) */
+        if (axis && angle && angle->f[0] < 3.14159265f)
+            light_cone(ex->run, L->f, ex, axis, cosf(angle->f[0]), n);
     }
     memcpy(e->b, ex->run, (size_t)n);
     for (int i = 0; i < n; i++)
@@ -655,7 +665,9 @@ static int illuminate(slvm_exec *ex, const uint32_t *a, int solar)
 
 /* ---- the interpreter ----------------------------------------------------- */
 
-static int run_code(slvm_exec *ex, uint32_t pc, uint32_t end)
+/* One copy of the interpreter per vector width (SLVM_WIDE): the op loops
+   above are inlined into it, so each copy runs them in its own vectors. */
+SLVM_WIDE static int run_code(slvm_exec *ex, uint32_t pc, uint32_t end)
 {
     const slvm_shader *sh = ex->sh;
     const uint32_t *code = sh->code;

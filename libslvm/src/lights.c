@@ -6,6 +6,11 @@
  * The surface side (running the host's lights once per grid, the cone and
  * category tests of ILLUMNEXT) is in exec.c.
  */
+/* The per-point loops vectorise (see exec.c). */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("tree-vectorize", "vect-cost-model=dynamic")
+#endif
+
 #include <stdio.h>
 #include <string.h>
 
@@ -27,10 +32,9 @@ int slvm_light_run(slvm_exec *ex, slvm_light_grid *g, char *err, size_t errlen)
     ex->lightP[2] = m[14];
     for (int c = 0; c < 3; c++)
         ex->lightE[c] = 0;
-    for (size_t i = 0; i < 3 * (size_t)n; i++) {
-        g->Cl[i] = 0;
+    memset(g->Cl, 0, 3 * (size_t)n * sizeof *g->Cl);
+    for (size_t i = 0; i < 3 * (size_t)n; i++)
         g->Ol[i] = 1;
-    }
     slvm_exec_bind(ex, SLVM_G_PS, (float *)g->Ps, 1);
     slvm_exec_bind(ex, SLVM_G_P, ex->lightP, 0);
     slvm_exec_bind(ex, SLVM_G_E, ex->lightE, 0);
@@ -45,8 +49,13 @@ int slvm_light_run(slvm_exec *ex, slvm_light_grid *g, char *err, size_t errlen)
         return -1;
     }
     g->ambient = !ex->sh->has_illuminate;
-    for (int i = 0; i < n; i++)
-        g->on[i] = g->ambient ? (g->mask ? g->mask[i] != 0 : 1) : ex->illum_on[i];
+    if (!g->ambient)
+        memcpy(g->on, ex->illum_on, (size_t)n);
+    else if (g->mask)
+        for (int i = 0; i < n; i++)
+            g->on[i] = g->mask[i] != 0;
+    else
+        memset(g->on, 1, (size_t)n);
     /* __category, __nonspecular, __nondiffuse */
     slvm_type t;
     int vary;

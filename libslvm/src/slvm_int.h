@@ -14,6 +14,21 @@
 #include <slvm/slo.h>
 #include <slvm/slvm.h>
 
+/* The hot loops of the interpreter and the builtins, compiled once per
+   x86-64 level (AVX-512, AVX2, baseline SSE2) and picked when the library
+   loads (GCC's target_clones: an ifunc resolver over cpuid), so one build
+   uses the widest vectors of whichever CPU runs it; the floats are the same
+   on every path (the project never contracts a*b+c into an FMA).  Plain
+   functions elsewhere (clang, other CPUs). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define SLVM_WIDE __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define SLVM_WIDE
+#endif
+
+/* Points per chunk of the batch kernels (stack arrays of this size). */
+#define SLVM_CHUNK 64
+
 /* ---- the contract with the builtins (slvm-builtins) ---------------------- */
 
 /* A value a builtin reads or writes, structure of arrays: component c of

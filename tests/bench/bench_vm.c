@@ -1,6 +1,7 @@
 /* bench_vm — ns per shaded point of the VM next to the same shader written
- * in C, over 1024 x 1024 points in 16 x 16 grids (the renderer's grid size),
- * one thread.  Shaders are compiled in-process by libslc from
+ * in C, over 1024 x 1024 points in 32 x 32 grids (librender's largest grid:
+ * prim.c's RENDER_GRID_MAX micropolygons a side; --tile 16 for the 256-point
+ * grids of earlier figures), one thread.  Shaders are compiled in-process by libslc from
  * tests/bench/vm/ (turb, arith), shaders/ (plastic and the three lights) and
  * examples/shaders/ (the seed lecture's checker and stucco); the C versions
  * below use the same grid layout (SoA tiles), libslvm's own scalar kernels
@@ -10,6 +11,8 @@
  * per shader: VM ns/pt, C ns/pt, ratio, and the largest difference between
  * the two of the shader's output (Ci for surfaces; P and N for stucco, a
  * displacement shader).
+ * Exits 1 when an output differs from the C twin's by more than MAX_ERROR
+ * (the smoke test checks the VM's results, never its speed).
  * Timing: the best of R repetitions of the whole image (R = 3; 1 with
  * --small, which also shrinks the image to 64 x 64).
  * usage: bench_vm [--small] [--tile N] [--size N] [--reps R] [--only I] [SOURCE_ROOT]
@@ -305,6 +308,7 @@ static void c_stucco(tilebuf *t)
 }
 
 enum { OUT_CI, OUT_PN }; /* what is compared: Ci, or P and N (displacement) */
+#define MAX_ERROR 1e-5
 
 typedef struct bench {
     const char *name, *file; /* file: relative to the source root */
@@ -416,7 +420,7 @@ fail:
 
 int main(int argc, char **argv)
 {
-    int W = 1024, H = 1024, T = 16, reps = 3, only = -1;
+    int W = 1024, H = 1024, T = 32, reps = 3, only = -1;
     const char *root = getenv("GOBO_SOURCE_ROOT");
     for (int a = 1; a < argc; a++) {
         if (!strcmp(argv[a], "--small"))
@@ -526,6 +530,13 @@ int main(int argc, char **argv)
             double np = (double)W * H;
             printf("%-26s %12.1f %12.1f %8.2f %12.3g\n", benches[b].name, best_vm * 1e9 / np,
                    best_c * 1e9 / np, best_vm / best_c, maxerr);
+        }
+        /* speed never at the cost of the result: the VM must agree with its
+           C twin (the figures are 0 but for arith's 2.4e-7) */
+        if (!(maxerr <= MAX_ERROR)) {
+            fprintf(stderr, "bench_vm: %s: the VM differs from C by %g (> %g)\n", benches[b].name,
+                    maxerr, MAX_ERROR);
+            rc = 1;
         }
     next:
         tile_free(&t);

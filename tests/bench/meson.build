@@ -6,3 +6,11 @@ foreach b : bench_programs
   test('bench-smoke-' + b['name'], exe, args: b.get('small', ['--small']),
     suite: ['bench', b.get('suite', b['name'])], timeout: 300)
 endforeach
+
+# The batch kernels behind bench_vm's figures equal their scalar kernels bit
+# for bit on this CPU's vector path (suite libslvm: they are the VM's).
+if is_variable('libslvm_int_dep') and cmocka_dep.found()
+  test('test_vm_kernels', executable('test_vm_kernels', 'test_vm_kernels.c',
+      dependencies: [libslvm_int_dep, test_common_dep]),
+    suite: 'libslvm', timeout: 60)
+endif
