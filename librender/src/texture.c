@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #define NBUCKETS 64
@@ -34,6 +35,7 @@ typedef struct tex_entry {
   int shadow_tried;
   int reported;         /* one error per name */
   int filter_warned;
+  long long stamp[3];   /* the file's mtime (s, ns) and size when resolved */
   struct tex_entry *next;
 } tex_entry;
 
@@ -47,6 +49,10 @@ struct render_textures {
 };
 
 /* ---- the table of names -------------------------------------------------------------- */
+
+static void sweep(render_textures *t, int (*stale)(const render_textures *, const tex_entry *,
+                                                   const char *), const char *arg);
+static int changed(const render_textures *t, const tex_entry *e, const char *unused);
 
 render_textures *render_textures_create(const render_options *opt)
 {
@@ -105,6 +111,7 @@ void render_textures_camera(render_textures *t, const double world_to_camera[4][
   }
   pthread_mutex_lock(&t->lock);
   memcpy(t->cam_to_world, inv, sizeof inv);
+  sweep(t, changed, NULL); /* a new frame: maps rewritten since are read again */
   pthread_mutex_unlock(&t->lock);
 }
 
@@ -133,6 +140,15 @@ static char *resolve(const render_textures *t, const char *name)
   return readable(name) ? render_strdup(name) : NULL;
 }
 
+/* What tells a file rewritten: its modification time and size (zeros: no such file). */
+static void file_stamp(const char *path, long long stamp[3])
+{
+  struct stat st;
+  stamp[0] = stamp[1] = stamp[2] = 0;
+  if (path && stat(path, &st) == 0)
+    stamp[0] = (long long)st.st_mtim.tv_sec, stamp[1] = st.st_mtim.tv_nsec, stamp[2] = st.st_size;
+}
+
 static unsigned hash(const char *s)
 {
   unsigned h = 2166136261u;
@@ -152,6 +168,7 @@ static tex_entry *entry(render_textures *t, const char *name)
     return NULL;
   }
   e->path = resolve(t, name);
+  file_stamp(e->path, e->stamp);
   e->next = t->bucket[b];
   t->bucket[b] = e;
   return e;
@@ -512,26 +529,57 @@ int render_textureinfo(render_textures *t, const char *name, const char *data,
 
 /* ---- Make* ------------------------------------------------------------------------------ */
 
+/* Drops (lock held) every entry stale(t, e, arg) names: resolved and loaded again on next
+   use. */
+static void sweep(render_textures *t, int (*stale)(const render_textures *, const tex_entry *,
+                                                   const char *), const char *arg)
+{
+  for (int b = 0; b < NBUCKETS; b++)
+    for (tex_entry **pe = &t->bucket[b]; *pe;) {
+      tex_entry *e = *pe;
+      if (!stale(t, e, arg)) {
+        pe = &e->next;
+        continue;
+      }
+      *pe = e->next;
+      if (e->path) render_tsys_invalidate(t->ts, e->path);
+      free(e->name);
+      free(e->path);
+      shadow_free(e->shadow);
+      free(e);
+    }
+}
+
+/* Of the file a Make* wrote, and every missing name (it may exist now). */
+static int made(const render_textures *t, const tex_entry *e, const char *path)
+{
+  (void)t;
+  return !e->path || !strcmp(e->name, path) || !strcmp(e->path, path);
+}
+
+/* Since the last frame: a file rewritten (a depth pass's "shadow" display, an edit), or a
+   missing name that exists now (then reported again if it cannot be used). */
+static int changed(const render_textures *t, const tex_entry *e, const char *unused)
+{
+  (void)unused;
+  if (!e->path) {
+    char *p = resolve(t, e->name);
+    int found = p != NULL;
+    free(p);
+    return found;
+  }
+  long long now[3];
+  file_stamp(e->path, now);
+  return memcmp(now, e->stamp, sizeof now) != 0;
+}
+
 /* After a Make* wrote path: nothing cached of it stays.  (Make* come outside World: no
    lookups run meanwhile.) */
 static void forget(render_textures *t, const char *path)
 {
   pthread_mutex_lock(&t->lock);
   render_tsys_invalidate(t->ts, path);
-  for (int b = 0; b < NBUCKETS; b++)
-    for (tex_entry **pe = &t->bucket[b]; *pe;) {
-      tex_entry *e = *pe;
-      if (!strcmp(e->name, path) || (e->path && !strcmp(e->path, path)) || !e->path) {
-        *pe = e->next; /* resolved again on next use (a missing name may exist now) */
-        if (e->path) render_tsys_invalidate(t->ts, e->path);
-        free(e->name);
-        free(e->path);
-        shadow_free(e->shadow);
-        free(e);
-      } else {
-        pe = &e->next;
-      }
-    }
+  sweep(t, made, path);
   pthread_mutex_unlock(&t->lock);
 }
 

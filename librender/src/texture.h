@@ -23,7 +23,8 @@ render_textures *render_textures_create(const render_options *opt);
 void render_textures_destroy(render_textures *t); /* accepts NULL */
 /* ':'-separated folders for texture names ("" or NULL: the current folder only). */
 void render_textures_searchpath(render_textures *t, const char *path);
-/* The frame's world-to-camera matrix (row vectors, p' = p M). */
+/* The frame's world-to-camera matrix (row vectors, p' = p M); call it at each WorldBegin:
+   it also drops what is cached of files rewritten since (a depth pass's map). */
 void render_textures_camera(render_textures *t, const double world_to_camera[4][4]);
 
 int render_texture_lookup(render_textures *t, const char *name, int nchan,

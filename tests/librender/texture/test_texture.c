@@ -468,8 +468,9 @@ static void test_shadow_occluder(void **state)
   render_textures_destroy(t);
 }
 
-/* The drivers: a 16 x 8 depth pass from a perspective light, then lookups in the map. */
-static void run_driver(const gobo_dspy_driver *d, const char *path)
+/* The drivers: a 16 x 8 depth pass from a perspective light, then lookups in the map;
+   wall 0: nothing in the view. */
+static void run_driver_wall(const gobo_dspy_driver *d, const char *path, int wall)
 {
   enum { W = 16, H = 8 };
   /* light at the origin looking down +z, fov 90: screen x = x / z over [-2, 2] (the
@@ -490,7 +491,7 @@ static void run_driver(const gobo_dspy_driver *d, const char *path)
   /* a wall at depth 3 over the left half of the image (x < 0), nothing on the right */
   float z[W * H];
   for (int j = 0; j < H; j++)
-    for (int i = 0; i < W; i++) z[j * W + i] = i < W / 2 ? 3.0f : 1e38f;
+    for (int i = 0; i < W; i++) z[j * W + i] = wall && i < W / 2 ? 3.0f : 1e38f;
   /* two buckets */
   assert_int_equal(d->data(h, 0, W, 0, H / 2, 4, (const unsigned char *)z), PkDspyErrorNone);
   assert_int_equal(d->data(h, 0, W, H / 2, H, 4, (const unsigned char *)(z + W * H / 2)),
@@ -500,6 +501,11 @@ static void run_driver(const gobo_dspy_driver *d, const char *path)
   /* a mode without z is refused */
   PtDspyDevFormat rgb[1] = {{"r", PkDspyFloat32}};
   assert_int_not_equal(d->open(&h, d->name, path, W, H, 4, up, 1, rgb, &flags), PkDspyErrorNone);
+}
+
+static void run_driver(const gobo_dspy_driver *d, const char *path)
+{
+  run_driver_wall(d, path, 1);
 }
 
 static void check_perspective_map(render_textures *t, const char *map)
@@ -536,6 +542,15 @@ static void test_shadow_drivers(void **state)
   c = call(GOBO_REQ_MakeShadow, b, 2);
   assert_int_equal(render_make(t, &c), 0);
   check_perspective_map(t, shd2);
+  assert_int_equal(nerrors, 0);
+  /* the next frame's depth pass rewrites the shadow display's map with no wall: cached
+     until the next frame starts (render_textures_camera), read again then */
+  run_driver_wall(&gobo_dspy_shadow, shd, 0);
+  slvm_texopts o = defaults();
+  assert_float_equal(shadow1(t, shd, -4, 0, 4, &o), 1, 0);
+  double w2c[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+  render_textures_camera(t, w2c);
+  assert_float_equal(shadow1(t, shd, -4, 0, 4, &o), 0, 0);
   assert_int_equal(nerrors, 0);
   render_textures_destroy(t);
 }
