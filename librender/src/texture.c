@@ -36,6 +36,7 @@ typedef struct tex_entry {
   int reported;         /* one error per name */
   int filter_warned;
   long long stamp[3];   /* the file's mtime (s, ns) and size when resolved */
+  int zfile;            /* the file is a zfile (zfile.h) */
   struct tex_entry *next;
 } tex_entry;
 
@@ -149,6 +150,16 @@ static void file_stamp(const char *path, long long stamp[3])
     stamp[0] = (long long)st.st_mtim.tv_sec, stamp[1] = st.st_mtim.tv_nsec, stamp[2] = st.st_size;
 }
 
+static int is_zfile(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  uint32_t magic = 0;
+  int ok = f && fread(&magic, 4, 1, f) == 1 &&
+           (magic == GOBO_ZFILE_MAGIC || magic == 0xab67082fu);
+  if (f) fclose(f);
+  return ok;
+}
+
 static unsigned hash(const char *s)
 {
   unsigned h = 2166136261u;
@@ -169,6 +180,7 @@ static tex_entry *entry(render_textures *t, const char *name)
   }
   e->path = resolve(t, name);
   file_stamp(e->path, e->stamp);
+  e->zfile = e->path && is_zfile(e->path);
   e->next = t->bucket[b];
   t->bucket[b] = e;
   return e;
@@ -468,6 +480,32 @@ int render_shadow_lookup(render_textures *t, const char *name, const slvm_texopt
 
 /* ---- textureinfo ------------------------------------------------------------------------ */
 
+/* textureinfo of a depth map read by read_depths. */
+static int zfile_info(const shadow_map *m, const double c2w[4][4], const char *data,
+                      slvm_type type, int count, float *f, const char **s)
+{
+  if (!strcmp(data, "resolution") && type == SLVM_T_FLOAT && count == 2) {
+    f[0] = (float)m->w, f[1] = (float)m->h;
+    return 1;
+  }
+  if (!strcmp(data, "channels") && type == SLVM_T_FLOAT && count == 1) {
+    f[0] = 1;
+    return 1;
+  }
+  if (!strcmp(data, "type") && type == SLVM_T_STRING && count == 1) {
+    s[0] = "shadow";
+    return 1;
+  }
+  int view = !strcmp(data, "viewingmatrix"), proj = !strcmp(data, "projectionmatrix");
+  if ((view || proj) && type == SLVM_T_MATRIX && count == 1) {
+    double r[4][4];
+    render_mat_mul(r, c2w, view ? m->Nl : m->NP);
+    for (int k = 0; k < 16; k++) f[k] = (float)r[k / 4][k % 4];
+    return 1;
+  }
+  return 0;
+}
+
 int render_textureinfo(render_textures *t, const char *name, const char *data,
                        slvm_type type, int count, float *f, const char **s)
 {
@@ -480,6 +518,9 @@ int render_textureinfo(render_textures *t, const char *name, const char *data,
     e->handle_tried = 1;
   }
   void *h = found ? e->handle : NULL;
+  /* a zfile is a depth map whatever OIIO's zfile reader says: ours answers (and keeps it
+     for shadow()) */
+  const shadow_map *zm = found && e->zfile ? shadow_of(t, e) : NULL;
   double c2w[4][4];
   memcpy(c2w, t->cam_to_world, sizeof c2w);
   pthread_mutex_unlock(&t->lock);
@@ -488,6 +529,7 @@ int render_textureinfo(render_textures *t, const char *name, const char *data,
     f[0] = found ? 1.0f : 0.0f;
     return 1;
   }
+  if (zm) return zfile_info(zm, c2w, data, type, count, f, s);
   if (!h) return 0; /* probing for a map is not an error */
   if (!strcmp(data, "resolution")) {
     int r[2];

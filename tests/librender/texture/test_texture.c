@@ -533,6 +533,19 @@ static void test_shadow_drivers(void **state)
   run_driver(&gobo_dspy_shadow, shd);
   /* the zfile is a map too (read as one), and MakeShadow turns either into a map */
   check_perspective_map(t, zf);
+  float f[16];
+  const char *s[1];
+  assert_int_equal(render_textureinfo(t, zf, "type", SLVM_T_STRING, 1, f, s), 1);
+  assert_string_equal(s[0], "shadow");
+  assert_int_equal(render_textureinfo(t, zf, "resolution", SLVM_T_FLOAT, 2, f, s), 1);
+  assert_float_equal(f[0], 16, 0);
+  assert_float_equal(f[1], 8, 0);
+  /* the projection from current space: the frame camera is the identity here, and NP was
+     normalized by the 2:1 default window (x scaled by 1/2) */
+  assert_int_equal(render_textureinfo(t, zf, "projectionmatrix", SLVM_T_MATRIX, 1, f, s), 1);
+  assert_float_equal(f[0], 0.5, 1e-6);
+  assert_float_equal(f[5], 1, 1e-6);
+  assert_float_equal(f[11], 1, 1e-6);
   check_perspective_map(t, shd);
   ri_arg a[2] = {S(zf), S(shd2)};
   ri_call c = call(GOBO_REQ_MakeShadow, a, 2);
