@@ -1400,6 +1400,27 @@ static void check_expr(checker *k, slc_node *e, int expected)
             if (e->c->type != TY_FLOAT && e->c->type != TY_ERROR)
                 errorf(k, e->c->pos, "a texture channel must be a float");
         }
+        slc_func *shadow_fn[1];
+        if (strcmp(e->str, "arraylength") == 0 && !user_func_candidates(k, e->str, shadow_fn, 1)) {
+            /* PRMan's arraylength(var): arrays have a fixed size here, so it
+               is that constant */
+            slc_node *a = e->list;
+            if (e->nlist != 1 || !a || (a->type != TY_ERROR && a->arrlen <= 0)) {
+                if (a && a->type != TY_ERROR && a->arrlen == 0)
+                    errorf(k, e->pos, "arraylength of an unsized array parameter is not supported");
+                else if (!a || a->type != TY_ERROR)
+                    errorf(k, e->pos, "arraylength takes one array");
+                e->type = TY_ERROR;
+                return;
+            }
+            e->kind = N_NUM;
+            e->num = a->arrlen > 0 ? a->arrlen : 0;
+            e->type = TY_FLOAT;
+            e->varying = 0;
+            e->list = NULL;
+            e->nlist = 0;
+            return;
+        }
         resolve_call(k, e, expected);
         if (e->channel > 0 && e->c && e->c->varying)
             e->varying = 1;

@@ -32,7 +32,7 @@ endforeach
 # Registered files, by folder: only files that pass with today's slc and slrun.
 sl_tests = {
   'errors': [
-    'array_init_count', 'array_size_not_constant', 'array_whole_assign', 'assign_point_to_color',
+    'array_init_count', 'arraylength_not_array', 'array_size_not_constant', 'array_whole_assign', 'assign_point_to_color',
     'assign_point_to_float', 'assign_string_to_float', 'bad_directive', 'break_level_too_deep',
     'break_outside_loop', 'call_undefined_later', 'continue_outside_loop', 'cross_of_floats',
     'displacement_has_no_Ci', 'else_without_if', 'endif_without_if', 'error_after_include',
@@ -71,7 +71,7 @@ sl_tests = {
     'wild_shadowspot', 'wild_smoke', 'wild_toon', 'wild_wood',
   ],
   'run': [
-    'area_faceforward', 'arith', 'arith40', 'arith_uniform', 'arrays_runtime',
+    'area_faceforward', 'arith', 'arith40', 'arith_uniform', 'arraylength', 'arrays_runtime',
     'brick_fixed_pattern', 'calculatenormal', 'clamp_mix', 'color_spaces', 'colour_ops',
     'colour_spaces_more', 'derivatives', 'early_return', 'for_continue_increments',
     'fresnel_range', 'functions_deep', 'functions_output', 'geometry_consistency', 'hard_cases',
