@@ -24,7 +24,8 @@ void render_textures_destroy(render_textures *t); /* accepts NULL */
 /* ':'-separated folders for texture names ("" or NULL: the current folder only). */
 void render_textures_searchpath(render_textures *t, const char *path);
 /* The frame's world-to-camera matrix (row vectors, p' = p M); call it at each WorldBegin:
-   it also drops what is cached of files rewritten since (a depth pass's map). */
+   it also drops what is cached of files rewritten since (a depth pass's map).  It and
+   render_make must not run while lookups do (they free what lookups hold). */
 void render_textures_camera(render_textures *t, const double world_to_camera[4][4]);
 
 int render_texture_lookup(render_textures *t, const char *name, int nchan,
