@@ -177,6 +177,10 @@ void pv_app_init(pv_app *app)
     app->bg[2] = 0.2f;
     pv_mesh_init(&app->mesh);
     pv_camera_init(&app->cam, 512, 512);
+    /* the renderer's threads unless --threads says: a shared machine may want fewer */
+    const char *t = getenv("SLPREVIEW_THREADS");
+    if (t && *t)
+        app->threads = atoi(t);
 }
 
 void pv_app_finish(pv_app *app)

@@ -21,7 +21,8 @@ static void usage(FILE *f)
             "  --rib                              print the Surface line and exit\n"
             "  --emit-rib FILE                    write the scene as RIB (for rendrib; -o: its image)\n"
             "  --bench N                          re-shade N times and print ms per re-shade\n"
-            "  --threads N                        renderer threads (0: one per core)\n"
+            "  --threads N                        renderer threads (0: one per core;\n"
+            "                                     default $SLPREVIEW_THREADS or 0)\n"
             "  --background R G B                 background colour (0.18 0.18 0.2)\n"
             "  -v                                 say what is used\n");
 }

@@ -330,10 +330,11 @@ static void issue_object(const pv_frame *f)
         break;
     }
     case PV_TEAPOT:
-        /* the Utah teapot is about 3 units wide and 1.6 high, z up, base at 0 */
+        /* the Newell teapot is about 6.4 units from spout to handle and 3.15
+           high, z up, base at 0: scaled to the sphere's size, centred */
         RiRotate(-90, 1, 0, 0);
-        RiScale(0.55f, 0.55f, 0.55f);
-        RiTranslate(0, 0, -0.8f);
+        RiScale(0.36f, 0.36f, 0.36f);
+        RiTranslate(-0.2f, 0, -1.55f);
         RiGeometry((RtToken)"teapot", RI_NULL);
         break;
     default:

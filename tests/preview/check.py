@@ -51,6 +51,12 @@ def run(cmd, **kw):
     return p.returncode, out, err
 
 
+def rendrib_threads():
+    """rendrib's -t as SLPREVIEW_THREADS says (tests/preview/meson.build: why)."""
+    t = os.environ.get("SLPREVIEW_THREADS")
+    return ["-t", t] if t else []
+
+
 def fail(msg):
     print("FAIL:", msg)
     return 1
@@ -153,7 +159,7 @@ def rendrib(exe, rendrib_exe, outdir, obj, extra):
     common = ["--object", obj, "--size", "256", "256"] + extra
     steps = [
         [exe, "--emit-rib", rib, "-o", rend] + common,
-        [rendrib_exe, rib],
+        [rendrib_exe] + rendrib_threads() + [rib],
         # rendrib's background is black, alpha 0: its RGB is the object over black
         [exe, "--offscreen", "-o", pv, "--background", "0", "0", "0"] + common,
         [oiiotool, rend, "--ch", "R,G,B", "-o", rend + ".rgb.png"],
@@ -231,7 +237,7 @@ def framebuffer(rendrib_exe, plugdir, outdir, rib):
     if os.path.exists(tif):
         os.remove(tif)
     try:
-        rc, out, err = run([rendrib_exe, rib], env=env, cwd=outdir)
+        rc, out, err = run([rendrib_exe] + rendrib_threads() + [rib], env=env, cwd=outdir)
     except subprocess.TimeoutExpired:
         return fail("rendrib hung on the framebuffer display without a display")
     print(f"no display: rc {rc}: {err.strip()}")
@@ -249,8 +255,8 @@ def framebuffer(rendrib_exe, plugdir, outdir, rib):
     env["GOBO_FRAMEBUFFER_HOLD"] = "0"
     env["GOBO_FRAMEBUFFER_VERBOSE"] = "1"
     try:
-        rc, out, err = run([xvfb, "-a", "-s", "-screen 0 640x480x24", rendrib_exe, rib],
-                           env=env, cwd=outdir)
+        rc, out, err = run([xvfb, "-a", "-s", "-screen 0 640x480x24", rendrib_exe]
+                           + rendrib_threads() + [rib], env=env, cwd=outdir)
     except subprocess.TimeoutExpired:
         return fail("rendrib hung on the framebuffer display under Xvfb")
     print(f"xvfb: rc {rc}: {err.strip()}")

@@ -11,10 +11,15 @@ if is_variable('slpreview_exe')
     endforeach
   endif
   # Under -Db_sanitize: Mesa and X keep state past their destroy calls.
-  pv_env = environment({'LSAN_OPTIONS': 'suppressions=' + (meson.current_source_dir() / 'lsan.supp')})
+  # SLPREVIEW_THREADS=1 (slpreview) and rendrib -t 1 (check.py): librender
+  # at e9d3768 crashes now and then with two threads (rendrib -t 2 on the
+  # preview's sphere: 2 runs of 6 segfault in pipeline.c's pipe_shade, a
+  # double free; -t 1 never did).  Reported to render-core; remove once fixed.
+  pv_env = environment({'LSAN_OPTIONS': 'suppressions=' + (meson.current_source_dir() / 'lsan.supp'),
+                        'SLPREVIEW_THREADS': '1'})
   # The window's GL driver is dlclose'd at exit, so its leaks have no module
   # to suppress by: no leak check for the Xvfb test (ASan's other checks stay).
-  pv_win_env = environment({'ASAN_OPTIONS': 'detect_leaks=0'})
+  pv_win_env = environment({'ASAN_OPTIONS': 'detect_leaks=0', 'SLPREVIEW_THREADS': '1'})
 
   test('preview-unit', executable('test_preview', 'test_preview.c',
       dependencies: [pv_core_dep, test_common_dep]),
@@ -41,6 +46,7 @@ if is_variable('slpreview_exe')
     'checks_cube': [files('checks.sl'), '--object', 'cube', '--orbit', '35', '25'],
     'metal_torus': [files('../../shaders/metal.sl'), '--object', 'torus', '--orbit', '0', '35'],
     'matte_sphere': [files('../../shaders/matte.sl'), '-p', 'Kd=0.8'],
+    'teapot': ['--object', 'teapot', '--orbit', '30', '25'],
   }
   foreach name, args : shaded
     out = meson.current_build_dir() / 'shaded_' + name + '.png'
@@ -102,26 +108,21 @@ if is_variable('slpreview_exe') and pv_vm
                         '-p', 'coneangle=0.25'],
     'displacement-ripple': [files('ripple.sl')],
   }
-  # librender does not run displacement shaders yet (NOTES-render.md): the
-  # ripple's golden (from the previewer's former own path, looked at) is
-  # expected to fail until it does, and then to pass: should_fail flags it.
-  xfail = {'displacement-ripple': true}
+  # The ripple's golden is librender's displacement (looked at: a few crack
+  # pixels between grids show as specks, librender's, well under 1%).
   foreach name, args : roles
     out = meson.current_build_dir() / 'role_' + name + '.png'
     test('preview-role-' + name, python3,
       args: [golden_py, 'image', files('golden' / 'role_' + name + '.png'), out,
              '--fail', '0.008', '--failpercent', '1', '--hardfail', '0.5', '--',
              slpreview_exe] + args + ['--offscreen', '-o', out, '--size', '256', '256'],
-      should_fail: xfail.get(name, false),
       suite: 'preview', timeout: 60, env: pv_env, depends: pv_shaders)
   endforeach
-  # A volume shader as the sphere's Atmosphere: librender does not run
-  # atmospheres yet (NOTES-render.md), so the image is the plain sphere's and
-  # the check fails; should_fail turns into an unexpected pass once it does.
+  # A volume shader as the sphere's Atmosphere changes the image (fog over
+  # distance 2 darkens the sphere towards black).
   test('preview-role-volume-fog', python3,
     args: [check_py, 'role', slpreview_exe, meson.current_build_dir(),
            files('../../shaders/fog.sl'), '-p', 'distance=2'],
-    should_fail: true,
     suite: 'preview', timeout: 60, env: pv_env, depends: pv_shaders)
 endif
 
