@@ -142,6 +142,18 @@ if is_variable('rendrib') and oiio_dep.found() and oiiotool.found()
     suite: 'librender', timeout: 60)
 endif
 
+# The speed-against-error benchmark (BENCHMARKS.md "Render"), at a tiny size: it works.
+if is_variable('rendrib') and is_variable('slc_exe') and is_variable('std_shader_slo') and idiff.found()
+  bench_needs = [slc_exe]
+  foreach name, t : std_shader_slo
+    bench_needs += t
+  endforeach
+  test('bench-smoke-render', python3,
+    args: [files('../bench/bench_render.py'), rendrib, '--small', '--threads', '1,2',
+      '--out', meson.current_build_dir() / 'bench-render'],
+    depends: bench_needs, suite: ['bench', 'librender'], timeout: 300)
+endif
+
 # Sessions working on one part of the renderer keep their tests in their own folder.
 foreach sub : ['shade', 'patch', 'poly', 'texture']
   if fs.exists(sub / 'meson.build')
