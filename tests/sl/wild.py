@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Compile every .sl under a folder with slc and tell why the failures fail.
 
-    wild.py --slc build/slc/slc DIR [DIR...] [-I dir]... [-D name]... [-v] [-j N]
+    wild.py --slc build/slc/slc [--slrun build/libslvm/slrun] DIR [DIR...] [-I dir]...
+            [-D name]... [-v] [-j N]
 
 Each DIR is one collection (a folder of real-world shaders kept outside the
 repository, e.g. /tmp/wild/rmr).  Every folder inside it that holds a .h
@@ -10,6 +11,9 @@ first anyway), so `#include "noises.h"` finds the collection's header
 whichever sub-folder it sits in.  A shader counts as compiled only when slc
 exits 0 *and* writes a non-empty .slo; exit 0 without a file, a crash, a
 hang (60 s) are failures of their own kind.
+
+With --slrun, every shader that compiled also runs on slrun's 4 x 4 plane (no
+lights, no textures): a load or run error, or a crash, is a failure too ("runs: ...").
 
 Failures are grouped by their first error message with the quoted names and
 numbers taken out ("unknown function 'foo'" and "unknown function 'bar'" are
@@ -45,7 +49,22 @@ def cause_of(msg):
     return msg.strip()
 
 
-def compile_one(slc, path, incs, defines, tmp):
+def run_slo(slrun, slo):
+    """None when slrun loads and runs slo, else why not."""
+    try:
+        r = subprocess.run([slrun, "-g", "4", "4", slo], stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, timeout=60)
+    except subprocess.TimeoutExpired:
+        return "runs: hang (60 s)"
+    if r.returncode < 0:
+        return "runs: crash (signal %d)" % -r.returncode
+    if r.returncode != 0:
+        lines = [l for l in r.stdout.decode("utf-8", "replace").splitlines() if l.strip()]
+        return "runs: " + cause_of(lines[0] if lines else "exit %d" % r.returncode)
+    return None
+
+
+def compile_one(slc, path, incs, defines, tmp, slrun=None):
     out = os.path.join(tmp, re.sub(r"[^A-Za-z0-9_.-]", "_", path) + ".slo")
     args = [slc]
     for d in defines:
@@ -61,6 +80,7 @@ def compile_one(slc, path, incs, defines, tmp):
         return path, "hang (60 s)", ""
     text = r.stdout.decode("utf-8", "replace")
     wrote = os.path.exists(out) and os.path.getsize(out) > 0
+    ran = run_slo(slrun, out) if slrun and wrote and r.returncode == 0 else None
     if os.path.exists(out):
         os.unlink(out)
     if r.returncode < 0:
@@ -72,7 +92,7 @@ def compile_one(slc, path, incs, defines, tmp):
             first = m
             break
     if r.returncode == 0 and wrote and not first:
-        return path, None, text
+        return path, ran, ran or text
     if r.returncode == 0 and not wrote:
         return path, "exit 0 without a .slo", text
     if r.returncode == 0:
@@ -109,7 +129,7 @@ def run_collection(opts, root):
     results = []
     with tempfile.TemporaryDirectory(prefix="wild-") as tmp, \
             concurrent.futures.ThreadPoolExecutor(max_workers=opts.jobs) as pool:
-        futs = [pool.submit(compile_one, opts.slc, p, incs, opts.define, tmp) for p in shaders]
+        futs = [pool.submit(compile_one, opts.slc, p, incs, opts.define, tmp, opts.slrun) for p in shaders]
         for f in futs:
             results.append(f.result())
     ok = [r for r in results if r[1] is None]
@@ -134,6 +154,7 @@ def run_collection(opts, root):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--slc", required=True, help="the slc to run")
+    ap.add_argument("--slrun", help="also run each compiled shader with this slrun")
     ap.add_argument("-I", dest="include", action="append", default=[], help="more include folders")
     ap.add_argument("-D", dest="define", action="append", default=[], help="defines for every shader")
     ap.add_argument("-v", dest="verbose", action="store_true", help="list every failing file")
