@@ -793,6 +793,9 @@ static int answer(slvm_type want, int count, float *f, const float *v, int n)
   return 1;
 }
 
+static int answer_param(const ri_param *p, slvm_type type, int count, float *f,
+                        const char **s);
+
 static int host_attribute(void *user, const char *name, slvm_type type, int count, float *f,
                           const char **s)
 {
@@ -835,7 +838,13 @@ static int host_attribute(void *user, const char *name, slvm_type type, int coun
   if (!colon || colon == name || (size_t)(colon - name) >= sizeof group) return 0;
   memcpy(group, name, (size_t)(colon - name));
   group[colon - name] = 0;
-  const ri_param *p = ri_state_attribute(st, group, colon + 1);
+  return answer_param(ri_state_attribute(st, group, colon + 1), type, count, f, s);
+}
+
+/* A user Attribute / Option value p as the shader asked for it: 1 when it is of that
+   type and count. */
+static int answer_param(const ri_param *p, slvm_type type, int count, float *f, const char **s)
+{
   if (!p) return 0;
   if (p->decl.type == GOBO_TYPE_STRING) {
     if (type != SLVM_T_STRING || p->nvalues != count) return 0;
@@ -862,7 +871,6 @@ static int host_option(void *user, const char *name, slvm_type type, int count, 
   const render_options *o = sl->t->s->opt;
   const render_camera *cam = sl->t->s->cam;
   float v[4];
-  (void)s;
   if (!o || !cam) return 0;
   if (!strcmp(name, "Format") || !strcmp(name, "DeviceResolution")) {
     v[0] = (float)cam->xres, v[1] = (float)cam->yres, v[2] = cam->pixel_aspect;
@@ -882,7 +890,13 @@ static int host_option(void *user, const char *name, slvm_type type, int count, 
     v[0] = cam->near_clip, v[1] = cam->far_clip;
     return answer(type, count, f, v, 2);
   }
-  return 0;
+  /* "group:token": Option "group" "token" (user:..., searchpath:...) */
+  const char *colon = strchr(name, ':');
+  char group[128];
+  if (!colon || colon == name || (size_t)(colon - name) >= sizeof group) return 0;
+  memcpy(group, name, (size_t)(colon - name));
+  group[colon - name] = 0;
+  return answer_param(ri_option(group, colon + 1), type, count, f, s);
 }
 
 static void host_print(void *user, const char *text)

@@ -676,6 +676,13 @@ const ri_param *ri_state_attribute(const ri_state *s, const char *name, const ch
   return user_params_get(s->attrs->nuser, s->attrs->user, name, token);
 }
 
+const ri_param *ri_option(const char *name, const char *token)
+{
+  if (!name || !token || !ri_cur)
+    return NULL;
+  return user_params_get(ri_cur->opt.nuser, ri_cur->opt.user, name, token);
+}
+
 int ri_state_space(const ri_state *s, const char *name, RtFloat out[16])
 {
   if (!s || !name || !ri_cur)

@@ -861,6 +861,10 @@ static void late_hook(const ri_call *c)
   RtFloat m[16];
   ri_state *cur = ri_state_current();
   late_space_ok = ri_state_space(cur, "myspace", m) == 0;
+  const ri_param *o = ri_option("user", "quality");
+  late_space_ok = late_space_ok && o && o->decl.type == GOBO_TYPE_FLOAT && o->nvalues == 1 &&
+                  ((const RtFloat *)o->value)[0] == 3;
+  late_space_ok = late_space_ok && !ri_option("user", "nothing");
   ri_state_unref(cur);
   assert_int_equal(ri_procedural_begin(late_state), 0);
   late_sphere_at = rec_n;
@@ -879,6 +883,8 @@ static void test_late_procedural(void **st)
   rec_reset(0);
   RiBegin("recorder");
   RiErrorHandler(rec_handler);
+  RtFloat quality = 3;
+  RiOption("user", "float quality", &quality, RI_NULL);
   RiWorldBegin();
   RiCoordinateSystem("myspace");
   RiAttributeBegin();

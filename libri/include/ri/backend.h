@@ -299,6 +299,11 @@ GOBO_RI_API int ri_state_space(const ri_state *s, const char *name, RtFloat out[
 GOBO_RI_API int ri_procedural_begin(const ri_state *s);
 GOBO_RI_API void ri_procedural_end(void);
 
+/* A user option value of the active context: Option "name" "token" [...], or
+   NULL (also outside RiBegin/End).  Options are frozen inside the world, so a
+   renderer's threads may read them while it renders (during WorldEnd). */
+GOBO_RI_API const ri_param *ri_option(const char *name, const char *token);
+
 /* A user attribute value: Attribute "name" "token" [...], or NULL. */
 GOBO_RI_API const ri_param *ri_state_attribute(const ri_state *s, const char *name,
                                                const char *token);

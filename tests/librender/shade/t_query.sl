@@ -6,7 +6,8 @@ t_query(output uniform float rate = -1;
         output uniform float xres = -1;
         output uniform float far = -1;
         output uniform float dbound = -1;
-        output uniform float missing = -1;)
+        output uniform float missing = -1;
+        output uniform float useropt = -1;)
 {
     uniform float r = 0;
     if (attribute("ShadingRate", r) == 1)
@@ -25,6 +26,8 @@ t_query(output uniform float rate = -1;
     if (attribute("displacementbound:sphere", r) == 1)
         dbound = r;
     missing = attribute("user:nosuch", r);
+    if (option("user:quality", r) == 1)
+        useropt = r;
     Ci = 1;
     Oi = 1;
 }

@@ -158,6 +158,8 @@ static int group_setup(void **state)
   RiFormat(64, 48, 1);
   RiProjection(RI_PERSPECTIVE, RI_NULL);
   RiTranslate(0, 0, 5);
+  RtFloat quality = 7;
+  RiOption("user", "float quality", &quality, RI_NULL); /* option("user:quality") */
   RiWorldBegin();
   return 0;
 }
@@ -428,9 +430,9 @@ static void test_queries(void **state)
   assert_int_equal(0, render_material_shade(m, t, &tg.g));
   /* uniform outputs reach every point of the AOV */
   for (int k = 0; k < tg.g.n; k++) NEAR(3, tg.g.aov[A_RATE][k], 0);
-  const char *outs[] = {"sides", "tint", "xres", "far", "dbound", "missing"};
-  double want[] = {1, 0.2, 64, f.cam.far_clip, 1.0, 0};
-  for (int i = 0; i < 6; i++) {
+  const char *outs[] = {"sides", "tint", "xres", "far", "dbound", "missing", "useropt"};
+  double want[] = {1, 0.2, 64, f.cam.far_clip, 1.0, 0, 7};
+  for (int i = 0; i < 7; i++) {
     /* read each through the "seen" AOV slot by renaming it */
     char *old = f.opt.aov_name[A_SEEN];
     f.opt.aov_name[A_SEEN] = (char *)outs[i];
