@@ -656,6 +656,12 @@ typedef struct blobby_data {
   int ninst, nleaf, sum_leaves;
   blob_inst *inst;
   int *code;         /* operator operands */
+  int nops, *ops;    /* the instructions that are not leaves, in order */
+  /* leaves by place: a grid over the leaves' box, each cell listing the leaves whose box
+     meets it (cell_leaf[cell_start[c] .. cell_start[c + 1]]) */
+  int gn[3];
+  float glo[3], gstep[3];
+  int *cell_start, *cell_leaf;
   float cell;        /* grid step (object space) */
   int ntri;
   float *tri;        /* 9 floats per triangle, object space */
@@ -665,71 +671,140 @@ static void blobby_free(void *data)
 {
   blobby_data *d = data;
   if (!d) return;
-  free(d->inst), free(d->code), free(d->tri);
+  free(d->inst), free(d->code), free(d->tri), free(d->ops);
+  free(d->cell_start), free(d->cell_leaf);
   free(d);
 }
 
 static double falloff(double r2) { return r2 >= 1 ? 0 : (1 - r2) * (1 - r2) * (1 - r2); }
 
 /* The field of each instruction at object-space p; returns the last (or the sum). */
+static double leaf_field(const blob_inst *in, const double p[3])
+{
+  if (p[0] < in->box[0] || p[0] > in->box[1] || p[1] < in->box[2] || p[1] > in->box[3] ||
+      p[2] < in->box[4] || p[2] > in->box[5])
+    return 0;
+  double q[3], r2 = 0;
+  render_mat_xform(in->inv, p, q);
+  if (in->op == BLOB_ELLIPSOID) return falloff(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+  double ab[3], aq[3], t = 0, l2 = 0; /* a segment: the distance to it */
+  for (int k = 0; k < 3; k++) ab[k] = in->b[k] - in->a[k], aq[k] = q[k] - in->a[k];
+  for (int k = 0; k < 3; k++) t += ab[k] * aq[k], l2 += ab[k] * ab[k];
+  t = l2 > 0 ? t / l2 : 0;
+  t = t < 0 ? 0 : t > 1 ? 1 : t;
+  for (int k = 0; k < 3; k++) {
+    double e = aq[k] - t * ab[k];
+    r2 += e * e;
+  }
+  return falloff(r2 / in->r2);
+}
+
+/* The field at object-space p (val: room for every instruction's value); *best, when
+   asked, the strongest leaf.  Only the leaves listed in p's grid cell can be non-zero. */
 static double blob_field(const blobby_data *d, const double p[3], double *val, int *best)
 {
   double sum = 0, top = -1;
-  for (int i = 0; i < d->ninst; i++) {
+  if (!d->sum_leaves) memset(val, 0, sizeof *val * (size_t)d->ninst);
+  int c = 0;
+  for (int k = 0; k < 3 && c >= 0; k++) {
+    double f = floor((p[k] - d->glo[k]) / d->gstep[k]);
+    c = f >= 0 && f < d->gn[k] ? c * d->gn[k] + (int)f : -1;
+  }
+  for (int j = c >= 0 ? d->cell_start[c] : 0; c >= 0 && j < d->cell_start[c + 1]; j++) {
+    int i = d->cell_leaf[j];
+    double v = leaf_field(&d->inst[i], p);
+    sum += v;
+    if (!d->sum_leaves) val[i] = v;
+    if (best && v > top) top = v, *best = d->inst[i].leaf;
+  }
+  if (d->sum_leaves) return sum; /* the common program: no other instruction to run */
+  for (int o = 0; o < d->nops; o++) {
+    int i = d->ops[o];
     const blob_inst *in = &d->inst[i];
+    const int *a = d->code + in->args;
     double v = 0;
-    if (in->op == BLOB_CONST) {
-      v = in->c;
-    } else if ((in->op == BLOB_ELLIPSOID || in->op == BLOB_SEGMENT) &&
-               (p[0] < in->box[0] || p[0] > in->box[1] || p[1] < in->box[2] ||
-                p[1] > in->box[3] || p[2] < in->box[4] || p[2] > in->box[5])) {
-      v = 0; /* outside the leaf's box: most leaves, for most points */
-    } else if (in->op == BLOB_ELLIPSOID || in->op == BLOB_SEGMENT) {
-      double q[3];
-      render_mat_xform(in->inv, p, q);
-      double r2;
-      if (in->op == BLOB_ELLIPSOID) {
-        r2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
-      } else {
-        double ab[3], aq[3], t = 0, l2 = 0;
-        for (int k = 0; k < 3; k++) ab[k] = in->b[k] - in->a[k], aq[k] = q[k] - in->a[k];
-        for (int k = 0; k < 3; k++) t += ab[k] * aq[k], l2 += ab[k] * ab[k];
-        t = l2 > 0 ? t / l2 : 0;
-        t = t < 0 ? 0 : t > 1 ? 1 : t;
-        r2 = 0;
-        for (int k = 0; k < 3; k++) {
-          double e = aq[k] - t * ab[k];
-          r2 += e * e;
-        }
-        r2 /= in->r2;
-      }
-      v = falloff(r2);
-      if (best && v > top) top = v, *best = in->leaf;
-    } else if (in->op == BLOB_PLANE) {
-      v = 0;
-    } else {
-      const int *a = d->code + in->args;
-      switch (in->op) {
-      case BLOB_ADD: for (int k = 0; k < in->nargs; k++) v += val[a[k]]; break;
-      case BLOB_MUL: v = 1; for (int k = 0; k < in->nargs; k++) v *= val[a[k]]; break;
-      case BLOB_MAX: v = val[a[0]]; for (int k = 1; k < in->nargs; k++) v = fmax(v, val[a[k]]); break;
-      case BLOB_MIN: v = val[a[0]]; for (int k = 1; k < in->nargs; k++) v = fmin(v, val[a[k]]); break;
-      case BLOB_SUB: v = val[a[0]] - val[a[1]]; break;
-      case BLOB_DIV: v = val[a[1]] != 0 ? val[a[0]] / val[a[1]] : 0; break;
-      case BLOB_NEG: v = -val[a[0]]; break;
-      default: v = val[a[0]]; break;
-      }
+    switch (in->op) {
+    case BLOB_CONST: v = in->c; break;
+    case BLOB_PLANE: v = 0; break;
+    case BLOB_ADD: for (int k = 0; k < in->nargs; k++) v += val[a[k]]; break;
+    case BLOB_MUL: v = 1; for (int k = 0; k < in->nargs; k++) v *= val[a[k]]; break;
+    case BLOB_MAX: v = val[a[0]]; for (int k = 1; k < in->nargs; k++) v = fmax(v, val[a[k]]); break;
+    case BLOB_MIN: v = val[a[0]]; for (int k = 1; k < in->nargs; k++) v = fmin(v, val[a[k]]); break;
+    case BLOB_SUB: v = val[a[0]] - val[a[1]]; break;
+    case BLOB_DIV: v = val[a[1]] != 0 ? val[a[0]] / val[a[1]] : 0; break;
+    case BLOB_NEG: v = -val[a[0]]; break;
+    default: v = val[a[0]]; break;
     }
     val[i] = v;
-    if (in->leaf >= 0) sum += v;
   }
-  return d->sum_leaves ? sum : (d->ninst ? val[d->ninst - 1] : 0);
+  return d->ninst ? val[d->ninst - 1] : 0;
+}
+
+/* The leaves-by-place grid: about 2 cbrt(leaves) cells a side (1 to 32). */
+static int blob_grid(blobby_data *d, const float box[6])
+{
+  int n = (int)(2 * cbrt((double)(d->nleaf > 0 ? d->nleaf : 1)));
+  n = n < 1 ? 1 : n > 32 ? 32 : n;
+  int cells = 1;
+  for (int k = 0; k < 3; k++) {
+    d->gn[k] = n, cells *= n;
+    d->glo[k] = box[2 * k];
+    float e = box[2 * k + 1] - box[2 * k];
+    d->gstep[k] = e > 0 ? e / n : 1;
+  }
+  d->ops = malloc(sizeof *d->ops * (size_t)(d->ninst ? d->ninst : 1));
+  d->cell_start = calloc((size_t)cells + 1, sizeof *d->cell_start);
+  if (!d->ops || !d->cell_start) return RENDER_ENOMEM;
+  for (int i = 0; i < d->ninst; i++)
+    if (d->inst[i].leaf < 0) d->ops[d->nops++] = i;
+  /* "add every leaf once" as the last instruction is the same as no operator at all */
+  const blob_inst *last = d->ninst ? &d->inst[d->ninst - 1] : NULL;
+  if (d->nops == 1 && last && last->op == BLOB_ADD && last->nargs == d->nleaf) {
+    char *seen = calloc((size_t)d->ninst, 1);
+    int all = seen != NULL;
+    for (int k = 0; all && k < last->nargs; k++) {
+      int a = d->code[last->args + k];
+      all = d->inst[a].leaf >= 0 && !seen[a];
+      if (all) seen[a] = 1;
+    }
+    free(seen);
+    if (all) d->sum_leaves = 1;
+  }
+  for (int pass = 0; pass < 2; pass++) { /* count, then fill */
+    for (int i = 0; i < d->ninst; i++) {
+      const blob_inst *in = &d->inst[i];
+      if (in->leaf < 0) continue;
+      int lo[3], hi[3];
+      for (int k = 0; k < 3; k++) {
+        lo[k] = (int)floor((in->box[2 * k] - d->glo[k]) / d->gstep[k]);
+        hi[k] = (int)floor((in->box[2 * k + 1] - d->glo[k]) / d->gstep[k]);
+        lo[k] = lo[k] < 0 ? 0 : lo[k] >= n ? n - 1 : lo[k];
+        hi[k] = hi[k] < 0 ? 0 : hi[k] >= n ? n - 1 : hi[k];
+      }
+      for (int z = lo[2]; z <= hi[2]; z++)
+        for (int y = lo[1]; y <= hi[1]; y++)
+          for (int x = lo[0]; x <= hi[0]; x++) {
+            int c = (x * n + y) * n + z;
+            if (pass == 0) d->cell_start[c + 1]++;
+            else d->cell_leaf[d->cell_start[c]++] = i;
+          }
+    }
+    if (pass == 0) {
+      for (int c = 0; c < cells; c++) d->cell_start[c + 1] += d->cell_start[c];
+      d->cell_leaf = malloc(sizeof *d->cell_leaf * (size_t)(d->cell_start[cells] + 1));
+      if (!d->cell_leaf) return RENDER_ENOMEM;
+    }
+  }
+  for (int c = cells; c > 0; c--) d->cell_start[c] = d->cell_start[c - 1]; /* back to starts */
+  d->cell_start[0] = 0;
+  return 0;
 }
 
 #define BLOB_STACK 64 /* instructions evaluated without an allocation */
 
 static double field_at(const blobby_data *d, const double p[3], int *best)
 {
+  if (d->sum_leaves) return blob_field(d, p, NULL, best); /* needs no values */
   double small[BLOB_STACK], *val = d->ninst <= BLOB_STACK ? small : malloc(sizeof *val * (size_t)d->ninst);
   if (!val) return 0;
   double f = blob_field(d, p, val, best);
@@ -738,26 +813,39 @@ static double field_at(const blobby_data *d, const double p[3], int *best)
 }
 
 /* p moved onto the 0.5 level along the gradient, by at most one cell diagonal in all. */
-static void blob_project(const blobby_data *d, double p[3])
+/* Chord steps along g from p (f = field - 0.5 there) until |f| < 1e-6, moving at most
+   budget; 1 when it got there. */
+static int blob_chord(const blobby_data *d, double p[3], double f, const double g[3],
+                      double g2, double budget, int steps)
 {
-  double h = d->cell * 1e-3, budget = d->cell * 1.7320508;
-  for (int it = 0; it < 4 && budget > 0; it++) {
-    double f = field_at(d, p, NULL) - 0.5, g[3], g2 = 0;
-    if (fabs(f) < 1e-6) return;
-    for (int k = 0; k < 3; k++) { /* forward differences: Newton needs no more */
-      double q[3] = {p[0], p[1], p[2]};
-      q[k] += h;
-      g[k] = (field_at(d, q, NULL) - 0.5 - f) / h;
-      g2 += g[k] * g[k];
-    }
-    if (!(g2 > 1e-20)) return;
+  for (int it = 0; it < steps && budget > 0; it++) {
     double step[3], len = 0;
     for (int k = 0; k < 3; k++) step[k] = -f * g[k] / g2, len += step[k] * step[k];
     len = sqrt(len);
     double sc = len > budget ? budget / len : 1;
     for (int k = 0; k < 3; k++) p[k] += sc * step[k];
     budget -= len * sc;
+    f = field_at(d, p, NULL) - 0.5;
+    if (fabs(f) < 1e-6) return 1;
   }
+  return 0;
+}
+
+/* p moved onto the 0.5 level, by at most one cell diagonal in all: a function of p alone
+   (the chord follows p's own gradient), so a point two pieces share lands on one place. */
+static void blob_project(const blobby_data *d, double p[3])
+{
+  double h = d->cell * 1e-3, budget = d->cell * 1.7320508, g[3], g2 = 0;
+  double f = field_at(d, p, NULL) - 0.5;
+  if (fabs(f) < 1e-6) return;
+  for (int k = 0; k < 3; k++) { /* forward differences, once: the chord method after */
+    double q[3] = {p[0], p[1], p[2]};
+    q[k] += h;
+    g[k] = (field_at(d, q, NULL) - 0.5 - f) / h;
+    g2 += g[k] * g[k];
+  }
+  if (!(g2 > 1e-20)) return;
+  blob_chord(d, p, f, g, g2, budget, 8);
 }
 
 static void blobby_eval(const render_patch *p, int key, int n, const float *u, const float *v,
@@ -775,13 +863,18 @@ static void blobby_eval(const render_patch *p, int key, int n, const float *u, c
   }
 }
 
+/* The part's bilinear corners, padded by the farthest projection can move a point. */
 static int blobby_bound(const render_patch *p, float u0, float u1, float v0, float v1,
                         float b[6])
 {
-  (void)u0, (void)u1, (void)v0, (void)v1;
   const blobby_data *d = p->geom->data;
+  const float *t = d->tri + 9 * p->index;
   bound_empty(b);
-  for (int j = 0; j < 3; j++) bound_add(b, d->tri + 9 * p->index + 3 * j, d->cell * 1.7320508f);
+  for (int j = 0; j < 4; j++) {
+    float q[3];
+    render_bilerp(3, t, t + 3, t + 6, t + 6, j & 1 ? u1 : u0, j & 2 ? v1 : v0, q);
+    bound_add(b, q, d->cell * 1.7320508f); /* projection moves a point at most that far */
+  }
   return 0;
 }
 
@@ -973,6 +1066,7 @@ static int build_blobby(render_build *b, const ri_call *c)
   if (!d) return RENDER_ENOMEM;
   float box[6];
   int rc = blobby_compile(b, c, d, box);
+  if (!rc && box[1] >= box[0]) rc = blob_grid(d, box);
   if (rc) {
     blobby_free(d);
     return rc;
