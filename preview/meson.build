@@ -70,7 +70,9 @@ else
     'name': 'preview',
     'sources': files('../tests/bench/bench_preview.c'),
     'dep': pv_core_dep,
-    'small': ['--small'],
+    # one renderer thread: librender's two-thread pipeline has a use-after-free
+    # (tests/preview/meson.build); the full bench keeps one thread per core
+    'small': ['--small', '--threads', '1'],
     'suite': 'preview',
   }]
 endif

@@ -218,44 +218,9 @@ static int ends_with(const char *s, const char *suf)
     return a >= b && strcmp(s + a - b, suf) == 0;
 }
 
-static unsigned char *read_all(const char *path, size_t *len, char *err, size_t errlen)
+/* Compiles a .sl: the result holding its .slo bytes, or NULL + message. */
+static slc_result *compile(const char *path, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 1 << 16, n = 0;
-    unsigned char *buf = malloc(cap);
-    while (buf) {
-        size_t r = fread(buf + n, 1, cap - n, f);
-        n += r;
-        if (n < cap)
-            break;
-        unsigned char *nb = realloc(buf, cap * 2);
-        if (!nb) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = nb;
-        cap *= 2;
-    }
-    fclose(f);
-    if (!buf)
-        snprintf(err, errlen, "%s: out of memory", path);
-    *len = n;
-    return buf;
-}
-
-/* The .slo bytes of path (compiled when it is a .sl); *res holds them for a .sl. */
-static const unsigned char *slo_bytes(const char *path, slc_result **res, unsigned char **file,
-                                      size_t *len, char *err, size_t errlen)
-{
-    *res = NULL;
-    *file = NULL;
-    if (ends_with(path, ".slo"))
-        return *file = read_all(path, len, err, errlen);
     const char *inc[1] = {pv_source_shader_dir()};
     slc_options opt;
     memset(&opt, 0, sizeof opt);
@@ -275,8 +240,7 @@ static const unsigned char *slo_bytes(const char *path, slc_result **res, unsign
         slc_result_destroy(r);
         return NULL;
     }
-    *res = r;
-    return slc_result_slo(r, 0, len);
+    return r;
 }
 
 static int pv_type(slvm_type t)
@@ -328,6 +292,27 @@ static int read_params(pv_shader *sh, const slvm_shader *vs)
     return 0;
 }
 
+/* A .slo given as a file goes into the folder as it is, chunk by chunk. */
+static int copy_file(const char *from, const char *to, char *err, size_t errlen)
+{
+    FILE *in = fopen(from, "rb"), *out = in ? fopen(to, "wb") : NULL;
+    unsigned char chunk[16384];
+    size_t n;
+    int rc = in && out ? 0 : -1;
+    while (rc == 0 && (n = fread(chunk, 1, sizeof chunk, in)) > 0)
+        if (fwrite(chunk, 1, n, out) != n)
+            rc = -1;
+    if (in && ferror(in))
+        rc = -1;
+    if (out && fclose(out) != 0)
+        rc = -1;
+    if (in)
+        fclose(in);
+    if (rc < 0)
+        snprintf(err, errlen, "%s -> %s: %s", from, to, strerror(errno));
+    return rc;
+}
+
 static int write_all(const char *path, const unsigned char *b, size_t len, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "wb");
@@ -351,11 +336,16 @@ pv_shader *pv_shader_load(const char *path, char *err, size_t errlen)
         snprintf(sh->path, sizeof sh->path, "%s/plastic.sl", pv_source_shader_dir());
     else
         snprintf(sh->path, sizeof sh->path, "%s", path);
-    slc_result *res;
-    unsigned char *file;
+    slc_result *res = NULL;
+    const unsigned char *slo = NULL; /* a compiled .sl's bytes; NULL for a .slo file */
     size_t len = 0;
-    const unsigned char *slo = slo_bytes(sh->path, &res, &file, &len, err, errlen);
-    slvm_shader *vs = slo ? slvm_load_memory(slo, len, NULL, err, errlen) : NULL;
+    slvm_shader *vs = NULL;
+    if (ends_with(sh->path, ".slo")) {
+        vs = slvm_load_file(sh->path, NULL, err, errlen);
+    } else if ((res = compile(sh->path, err, errlen))) {
+        slo = slc_result_slo(res, 0, &len);
+        vs = slvm_load_memory(slo, len, NULL, err, errlen);
+    }
     if (!vs)
         goto fail;
     slo_kind kind = slvm_shader_kind(vs);
@@ -380,18 +370,18 @@ pv_shader *pv_shader_load(const char *path, char *err, size_t errlen)
         goto fail;
     }
     snprintf(sh->slo, sizeof sh->slo, "%s/%s.slo", sh->dir, sh->name);
-    if (write_all(sh->slo, slo, len, err, errlen) < 0) {
+    if ((slo ? write_all(sh->slo, slo, len, err, errlen)
+             : copy_file(sh->path, sh->slo, err, errlen)) < 0) {
+        remove(sh->slo);
         sh->slo[0] = '\0';
         goto fail;
     }
     slvm_shader_destroy(vs);
     slc_result_destroy(res);
-    free(file);
     return sh;
 fail:
     slvm_shader_destroy(vs);
     slc_result_destroy(res);
-    free(file);
     pv_shader_destroy(sh);
     return NULL;
 }
