@@ -86,17 +86,7 @@ void ri_set_position(const char *file, long line, long col, long offset);
 void ri_error(RtInt code, RtInt severity, const char *fmt, ...);
 void ri_verror(RtInt code, RtInt severity, const char *fmt, va_list ap);
 
-/* ---- Search paths ---------------------------------------------------------- */
-
-/* The current search path for kind ("archive", "shader", "texture",
-   "procedural", "display", "resource") as set by
-   Option "searchpath" "string <kind>" ["dir:dir:@:&"], or NULL. */
-const char *ri_search_path(const char *kind);
-
-/* Finds `name` on kind's search path (names with a '/' are taken as they
-   are; an unset path means the current folder).  Writes the full path to
-   out and returns 0, or returns RIE_NOFILE. */
-int ri_find_file(const char *kind, const char *name, char *out, size_t outsize);
+/* ---- Search paths: ri_search_path / ri_find_file are public (ri/backend.h). */
 
 /* ---- RIB writer and reader (libri-rib: rib_write.c, rib_read.c) ----------- */
 

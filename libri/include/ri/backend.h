@@ -44,6 +44,8 @@
 
 #include <ri.h>
 
+#include <stddef.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -298,6 +300,17 @@ GOBO_RI_API int ri_state_space(const ri_state *s, const char *name, RtFloat out[
    Returns 0, or RIE_ILLSTATE outside RiBegin/RiEnd. */
 GOBO_RI_API int ri_procedural_begin(const ri_state *s);
 GOBO_RI_API void ri_procedural_end(void);
+
+/* ---- Search paths ----------------------------------------------------------- */
+
+/* The current search path for kind ("archive", "shader", "texture",
+   "procedural", "display", "resource") as set by
+   Option "searchpath" "string <kind>" ["dir:dir:@:&"], or NULL. */
+GOBO_RI_API const char *ri_search_path(const char *kind);
+/* Finds name on kind's search path (names with a '/' are taken as they are;
+   an unset path means the current folder).  Writes the full path to out and
+   returns 0, or returns RIE_NOFILE. */
+GOBO_RI_API int ri_find_file(const char *kind, const char *name, char *out, size_t outsize);
 
 /* A user option value of the active context: Option "name" "token" [...], or
    NULL (also outside RiBegin/End).  Options are frozen inside the world, so a
