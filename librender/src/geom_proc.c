@@ -10,9 +10,10 @@
  * area of its bound (RI_INFINITY when the bound crosses the eye plane).
  *
  * Files: DelayedReadArchive goes through RiReadArchive (libri searches the "archive"
- * path).  DynamicLoad and RunProgram names are taken as given when they hold a '/', else
+ * path).  DynamicLoad and RunProgram names are looked for on Option "searchpath"
+ * "procedural" (libri's ri_find_file), else taken as given when they hold a '/', else
  * looked for in $GOBO_PROCEDURAL_PATH (':'-separated), then the current folder; programs
- * then on $PATH.  (libri does not export its "procedural" search path yet: NOTES-geom-poly.md.)
+ * then on $PATH.
  * `Geometry` belongs to geom_patch.c.
  */
 #include "geom.h"
@@ -56,10 +57,18 @@ static void proc_free(void *data)
 
 /* ------------------------------------------------------------------ files */
 
-/* name as given when it holds a '/', else the first folder of $GOBO_PROCEDURAL_PATH
-   and "." holding it (or name+suffix); 0 when found. */
+/* name (or name+suffix) on Option "searchpath" "procedural" when the RIB set one, else
+   as given when it holds a '/', else in the first folder of $GOBO_PROCEDURAL_PATH and "."
+   holding it; 0 when found.  (Called while expanding: the options are frozen.) */
 static int find_file(const char *name, const char *suffix, char *out, size_t size)
 {
+  if (ri_search_path("procedural")) {
+    char alt[1024];
+    if (ri_find_file("procedural", name, out, size) == 0) return 0;
+    int n = snprintf(alt, sizeof alt, "%s%s", name, suffix);
+    if (n >= 0 && (size_t)n < sizeof alt && ri_find_file("procedural", alt, out, size) == 0)
+      return 0;
+  }
   const char *env = getenv("GOBO_PROCEDURAL_PATH");
   char path[4096];
   int full = strchr(name, '/') != NULL;

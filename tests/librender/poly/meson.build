@@ -72,4 +72,16 @@ if is_variable('rendrib') and oiio_dep.found() and idiff.found()
       files('scenes/procedurals.rib')],
     env: poly_golden_env, depends: poly_golden_depends,
     suite: ['poly', 'librender'], timeout: 120)
+  # Option "searchpath" "procedural" finds the programs and DSOs without the environment
+  if is_variable('gobo_procedural_dir')
+    poly_searchpath_rib = configure_file(input: 'scenes/searchpath.rib.in',
+      output: 'searchpath.rib', configuration: {'PROCDIR': gobo_procedural_dir})
+    test('poly-procedurals-searchpath', python3,
+      args: [golden_py, 'image', files('golden/poly-procedurals.tif'),
+        poly_out / 'poly-procedurals-sp.tif', '--fail', '0.02', '--failpercent', '0.5',
+        '--', rendrib, '-t', '2', '-o', poly_out / 'poly-procedurals-sp.tif',
+        poly_searchpath_rib, files('scenes/procedurals.rib')],
+      env: poly_test_env, depends: poly_golden_depends,
+      suite: ['poly', 'librender'], timeout: 120)
+  endif
 endif
