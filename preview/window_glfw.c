@@ -406,7 +406,8 @@ static void mouse(win *W)
     if (W->button < 0 && pv_panel_wants_mouse())
         held = -1;
 #endif
-    if (held >= 0 && W->button == held && (x != W->mx || y != W->my)) {
+    /* a --scene's camera is the scene's: no orbit (and no re-shade for one) */
+    if (held >= 0 && W->button == held && (x != W->mx || y != W->my) && !app->scene) {
         float dx = (float)(x - W->mx), dy = (float)(y - W->my);
         if (held == GLFW_MOUSE_BUTTON_LEFT) {
             app->cam.azimuth -= dx * 0.4f;
