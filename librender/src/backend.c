@@ -43,6 +43,9 @@ typedef struct rbackend {
   render_shaders *shaders; /* of the frame */
 #endif
   double t_parse0;       /* wall clock at WorldBegin */
+  char *imager;          /* RiImager's shader (NULL: none) and a copy of its parameters */
+  int nimager_params;
+  ri_param *imager_params;
 } rbackend;
 
 static render_settings settings;
@@ -284,6 +287,52 @@ static void on_frame_end(void *self, const ri_call *c)
   b->have_saved = 0;
 }
 
+static void imager_free(rbackend *b)
+{
+  for (int i = 0; i < b->nimager_params; i++) {
+    ri_param *p = &b->imager_params[i];
+    if (p->decl.type == GOBO_TYPE_STRING)
+      for (int k = 0; k < p->nvalues; k++) free(((char **)p->value)[k]);
+    free((void *)p->value), free((void *)p->name), free((void *)p->token);
+  }
+  free(b->imager_params), free(b->imager);
+  b->imager = NULL, b->imager_params = NULL, b->nimager_params = 0;
+}
+
+/* Imager: kept (deep copy) until WorldBegin hands it to the frame's shaders. */
+static void on_imager(void *self, const ri_call *c)
+{
+  rbackend *b = self;
+  imager_free(b);
+  const char *name = c->args[0].s;
+  if (!name || !strcmp(name, "null")) return;
+  b->imager = render_strdup(name);
+  b->imager_params = calloc(c->nparams > 0 ? c->nparams : 1, sizeof *b->imager_params);
+  if (!b->imager || !b->imager_params) {
+    imager_free(b);
+    return;
+  }
+  for (int i = 0; i < c->nparams; i++) {
+    const ri_param *p = &c->params[i];
+    ri_param *q = &b->imager_params[b->nimager_params];
+    int str = p->decl.type == GOBO_TYPE_STRING;
+    size_t sz = str ? sizeof(char *) : p->decl.type == GOBO_TYPE_INTEGER ? sizeof(RtInt)
+                                                                        : sizeof(RtFloat);
+    void *v = calloc(p->nvalues > 0 ? (size_t)p->nvalues : 1, sz);
+    *q = *p;
+    q->name = render_strdup(p->name);
+    q->token = render_strdup(p->token ? p->token : p->name);
+    q->value = v;
+    b->nimager_params++;
+    if (!v || !q->name || !q->token) continue;
+    if (str)
+      for (int k = 0; k < p->nvalues; k++)
+        ((char **)v)[k] = render_strdup(((const RtString *)p->value)[k] ? ((const RtString *)p->value)[k] : "");
+    else
+      memcpy(v, p->value, sz * (size_t)p->nvalues);
+  }
+}
+
 /* ------------------------------------------------------------------ world */
 
 static void on_world_begin(void *self, const ri_call *c)
@@ -325,6 +374,8 @@ static void on_world_begin(void *self, const ri_call *c)
 #ifdef GOBO_HAVE_SLVM
   b->shaders = render_shaders_create(b->shader_path, &b->opt);
   shaders = b->shaders;
+  if (b->shaders && b->imager)
+    render_shaders_imager(b->shaders, b->imager, b->nimager_params, b->imager_params);
 #endif
 #ifdef GOBO_HAVE_TEXTURE
   if (b->tex) {
@@ -425,6 +476,7 @@ static void rb_end(void *self)
 #endif
   free(b->shader_path);
   free(b->texture_path);
+  imager_free(b);
 #ifdef GOBO_HAVE_TEXTURE
   render_textures_destroy(b->tex);
 #endif
@@ -477,6 +529,7 @@ int render_register_backend(void)
   impl.call[GOBO_REQ_Display] = on_display;
   impl.call[GOBO_REQ_Hider] = on_hider;
   impl.call[GOBO_REQ_Option] = on_option;
+  impl.call[GOBO_REQ_Imager] = on_imager;
   impl.call[GOBO_REQ_FrameBegin] = on_frame_begin;
   impl.call[GOBO_REQ_FrameEnd] = on_frame_end;
   impl.call[GOBO_REQ_WorldBegin] = on_world_begin;

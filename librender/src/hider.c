@@ -1180,10 +1180,12 @@ static int render_bucket(worker *w, int bi)
       o[RENDER_CH_Z] = zmin;
       for (int ch = 0; ch < 3; ch++)
         o[ch] = render_exposure(o[ch], f->opt.gain, f->opt.gamma);
-      float *dst = f->pixels +
-                   (size_t)((y - cam->crop_px[2]) * f->width + (x - cam->crop_px[0])) * nch;
-      memcpy(dst, o, sizeof(float) * nch);
     }
+  /* the spec's order: filter, exposure, imager, then quantize (in the display manager) */
+  if (f->have_pipe && f->pipe.imager) f->pipe.imager(f->pipe.user, x0, y0, ow, oh, nch, w->out);
+  for (int y = y0; y < y1; y++)
+    memcpy(f->pixels + (size_t)((y - cam->crop_px[2]) * f->width + (x0 - cam->crop_px[0])) * nch,
+           w->out + (size_t)(y - y0) * ow * nch, sizeof(float) * nch * ow);
   double t2 = now();
   w->st.t_filter += t2 - t1;
   size_t bytes = (size_t)nsm * (sizeof(sample) + 3 * sizeof(int) + sizeof(float) * nch) +

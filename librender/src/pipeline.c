@@ -1155,6 +1155,16 @@ out:
   pc->P = pc->N = pc->Ng = NULL;
 }
 
+#ifdef GOBO_HAVE_SLVM
+#pragma weak render_shaders_has_imager
+#pragma weak render_shaders_imager_run
+static void pipe_imager(void *user, int x0, int y0, int w, int h, int nch, float *px)
+{
+  render_pipeline *pl = user;
+  render_shaders_imager_run(pl->shaders, x0, y0, w, h, nch, px);
+}
+#endif
+
 static void pipe_release(void *user, void *vp)
 {
   (void)user;
@@ -1297,7 +1307,12 @@ render_pipeline *render_pipeline_create(render_frame *f, const render_options *o
   pthread_mutex_init(&pl->shade_lock, NULL);
   pthread_mutex_init(&pl->stats_lock, NULL);
   render_pipe hooks = {pl, pipe_thread_create, pipe_thread_destroy, pipe_process, pipe_shade,
-                       pipe_release};
+                       pipe_release, NULL};
+#ifdef GOBO_HAVE_SLVM
+  if (shaders && render_shaders_has_imager && render_shaders_imager_run &&
+      render_shaders_has_imager(shaders))
+    hooks.imager = pipe_imager;
+#endif
   render_frame_set_pipe(f, &hooks);
   return pl;
 }

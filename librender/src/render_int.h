@@ -80,6 +80,9 @@ typedef struct render_pipe {
   void (*shade)(void *user, void *t, render_node *n, void *piece);
   /* The piece is no longer needed (shaded, culled, or the frame is destroyed). */
   void (*release)(void *user, void *piece);
+  /* NULL, or the Imager over a bucket's filtered, exposed pixels (w x h, nch floats each,
+     top-left at raster pixel x0, y0), before they are stored and quantized. */
+  void (*imager)(void *user, int x0, int y0, int w, int h, int nch, float *px);
 } render_pipe;
 
 /* Installs the pipeline of a frame (before any render_frame_add_piece). */

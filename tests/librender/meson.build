@@ -123,6 +123,13 @@ if is_variable('rendrib') and is_variable('std_shader_slo') and oiio_dep.found()
       out / 'shaded.tif', '--fail', '0.02', '--failpercent', '1',
       '--', rendrib, '-o', out / 'shaded.tif', files('scenes/shaded.rib')],
     depends: shaded_needs, suite: 'librender', timeout: 120)
+  if oiiotool.found()
+    test('librender-imager', python3,
+      args: [check_image, out / 'imager.tif', '--px', '2,2=0,0,255,255',
+        '--px', '32,24=254,254,254,255', '--tol', '3',
+        '--', rendrib, '-o', out / 'imager.tif', files('scenes/imager.rib')],
+      depends: shaded_needs, suite: 'librender', timeout: 60)
+  endif
 endif
 
 if is_variable('rendrib') and oiio_dep.found() and oiiotool.found()
