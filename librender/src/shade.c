@@ -387,21 +387,6 @@ static int add_inst(render_shaders *s, shinst *si)
   return 0;
 }
 
-/* texture(name) without coordinates reads s and t, but libslvm's globals-read set does
-   not list them yet (bi_table.c, slvm_builtin_implicit_reads): a surface, displacement
-   or volume shader with a string parameter may look a texture up that way (the standard
-   paintedplastic does), so it gets s and t.  Drop this when libslvm lists them. */
-static uint32_t implicit_st(const slvm_shader *sh, slo_kind kind)
-{
-  if (kind != SLO_SURFACE && kind != SLO_DISPLACEMENT && kind != SLO_VOLUME) return 0;
-  for (int i = 0; i < slvm_shader_nparams(sh); i++) {
-    slvm_param_info info;
-    if (slvm_shader_param(sh, i, &info) == 0 && info.type == SLVM_T_STRING)
-      return (1u << SLVM_G_S) | (1u << SLVM_G_T);
-  }
-  return 0;
-}
-
 /* The instance of call rs, which must be of kind want (s->lock held); NULL when it
    cannot be used (reported once: the failure is cached too). */
 static shinst *get_inst(render_shaders *s, const ri_shader *rs, slo_kind want)
@@ -418,7 +403,7 @@ static shinst *get_inst(render_shaders *s, const ri_shader *rs, slo_kind want)
     si->rs = rs;
     si->sh = sh;
     si->kind = want;
-    si->reads = slvm_shader_globals_read(sh) | implicit_st(sh, want);
+    si->reads = slvm_shader_globals_read(sh); /* texture(name) lists s, t itself */
     si->writes = slvm_shader_globals_written(sh);
     shader_matrix(s, rs, si->to_cam);
     si->inst = slvm_instance_create(sh);

@@ -496,8 +496,11 @@ static uint32_t gen_builtin(gen *g, slc_node *e, uint32_t hint)
         args[n++] = ch;
         v |= rvar(g, ch);
     }
-    if (is_texture_name(e->str) && (e->nlist == 1 || (e->nlist > 1 && e->list->next->type == TY_STRING)))
-        v = 1;   /* reads s, t and their derivatives */
+    if (is_texture_name(e->str) && (e->nlist == 1 || (e->nlist > 1 && e->list->next->type == TY_STRING))) {
+        v = 1;   /* reads s, t and their derivatives: the host must bind them */
+        slo_use_global(g->b, SLVM_G_S, 1, 0);
+        slo_use_global(g->b, SLVM_G_T, 1, 0);
+    }
     uint32_t d = NONE;
     if (p->ret != SLVM_T_VOID)
         d = nout ? tmp(g, (int)p->ret, v) : dst(g, hint, (int)p->ret, v);

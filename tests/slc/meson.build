@@ -1,7 +1,7 @@
 # slc's tests (suite 'slc'): front-end messages and positions, code
 # generation goldens (opcode names), the CLI's contract.
 test_slc_front = executable('test_slc_front', 'test_front.c',
-  dependencies: [libslc_dep, test_common_dep, thread_dep])
+  dependencies: [libslc_dep, libslvm_dep, test_common_dep, thread_dep])
 test('slc-front', test_slc_front, suite: 'slc')
 
 fuzz_targets += [{'name': 'sl', 'sources': files('../fuzz/fuzz_sl.c'), 'dep': libslc_dep, 'suite': 'slc'}]

@@ -1,5 +1,6 @@
 /* Front-end tests: preprocessor and lexer positions, parse errors and each
    semantic error with its exact message and position (file:line:col). */
+#include <slvm/slvm.h>
 #include "testutil.h"
 
 #include <pthread.h>
@@ -365,6 +366,31 @@ static void test_threads(void **state)
         free(jobs[i].bytes);
 }
 
+/* texture(name) without coordinates reads s and t: the .slo's read set must say so,
+   or a renderer that computes only what is read leaves them 0 (one texel). */
+static void test_texture_reads_st(void **state)
+{
+    (void)state;
+    const char *srcs[2] = {
+        "surface a(string m = \"x.tx\") { Ci = color texture(m); }",
+        "surface b(string m = \"x.tx\") { Ci = color texture(m, u, v); }",
+    };
+    for (int k = 0; k < 2; k++) {
+        slc_result *r = slc_compile(srcs[k], strlen(srcs[k]), "t.sl", NULL, NULL, NULL);
+        assert_non_null(r);
+        assert_int_equal(slc_result_count(r), 1);
+        size_t len = 0;
+        const unsigned char *slo = slc_result_slo(r, 0, &len);
+        char err[256];
+        slvm_shader *sh = slvm_load_memory(slo, len, NULL, err, sizeof err);
+        assert_non_null(sh);
+        uint32_t st = (1u << SLVM_G_S) | (1u << SLVM_G_T);
+        assert_int_equal(slvm_shader_globals_read(sh) & st, k == 0 ? st : 0);
+        slvm_shader_destroy(sh);
+        slc_result_destroy(r);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -378,6 +404,7 @@ int main(void)
         cmocka_unit_test(test_keep_going_cap),
         cmocka_unit_test(test_names_not_reserved),
         cmocka_unit_test(test_threads),
+        cmocka_unit_test(test_texture_reads_st),
         cmocka_unit_test(test_inline_bound),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
