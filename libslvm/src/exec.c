@@ -890,7 +890,7 @@ SLVM_WIDE static int run_code(slvm_exec *ex, uint32_t pc, uint32_t end)
                 if (d->varying && ex->none_on)
                     vmbreak;
                 int div = (w & 0xFF) == SLVM_OP_DIVMM;
-                float mx[16], my[16], r[16];
+                float mx[16], my[16], r[16] = {0}; /* (set before use; -O3 cannot tell) */
                 int uni = !x->varying && !y->varying;
                 if (uni) {
                     getm(ex, x, 0, mx);
