@@ -11,15 +11,12 @@ if is_variable('slpreview_exe')
     endforeach
   endif
   # Under -Db_sanitize: Mesa and X keep state past their destroy calls.
-  # SLPREVIEW_THREADS=1 (slpreview) and rendrib -t 1 (check.py): librender
-  # at e9d3768 crashes now and then with two threads (rendrib -t 2 on the
-  # preview's sphere: 2 runs of 6 segfault in pipeline.c's pipe_shade, a
-  # double free; -t 1 never did).  Reported to render-core; remove once fixed.
-  pv_env = environment({'LSAN_OPTIONS': 'suppressions=' + (meson.current_source_dir() / 'lsan.supp'),
-                        'SLPREVIEW_THREADS': '1'})
+  # (The renderer runs with its default threads: the two-thread crash of
+  # librender e9d3768 was fixed in 94957eb.)
+  pv_env = environment({'LSAN_OPTIONS': 'suppressions=' + (meson.current_source_dir() / 'lsan.supp')})
   # The window's GL driver is dlclose'd at exit, so its leaks have no module
   # to suppress by: no leak check for the Xvfb test (ASan's other checks stay).
-  pv_win_env = environment({'ASAN_OPTIONS': 'detect_leaks=0', 'SLPREVIEW_THREADS': '1'})
+  pv_win_env = environment({'ASAN_OPTIONS': 'detect_leaks=0'})
 
   test('preview-unit', executable('test_preview', 'test_preview.c',
       dependencies: [pv_core_dep, test_common_dep]),
