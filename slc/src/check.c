@@ -1797,7 +1797,7 @@ static void check_stmt(checker *k, slc_node *s)
             a[n++] = x;
         for (int i = 0; i < n; i++)
             check_expr(k, a[i], -1);
-        if (s->nlist < 1 || s->nlist > 4) {
+        if (n < 1 || n > 4) {   /* n, not nlist: the arguments a[] holds */
             errorf(k, s->pos, "illuminance takes ([category,] position [, axis, angle]), not %d arguments", s->nlist);
         } else {
             int off = (n == 2 || n == 4) ? 1 : 0;
