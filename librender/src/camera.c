@@ -27,6 +27,36 @@ void render_mat_mul(double out[4][4], const double a[4][4], const double b[4][4]
   memcpy(out, r, sizeof r);
 }
 
+/* out = a^-1 by Gauss-Jordan with partial pivoting: 0, or -1 when a is singular. */
+int render_mat_invert(const double a[4][4], double out[4][4])
+{
+  double m[4][8];
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 8; j++) m[i][j] = j < 4 ? a[i][j] : (j - 4 == i);
+  for (int c = 0; c < 4; c++) {
+    int piv = c;
+    for (int r = c + 1; r < 4; r++)
+      if (fabs(m[r][c]) > fabs(m[piv][c])) piv = r;
+    if (fabs(m[piv][c]) < 1e-300) return -1;
+    if (piv != c)
+      for (int j = 0; j < 8; j++) {
+        double t = m[c][j];
+        m[c][j] = m[piv][j];
+        m[piv][j] = t;
+      }
+    double d = m[c][c];
+    for (int j = 0; j < 8; j++) m[c][j] /= d;
+    for (int r = 0; r < 4; r++)
+      if (r != c) {
+        double f = m[r][c];
+        for (int j = 0; j < 8; j++) m[r][j] -= f * m[c][j];
+      }
+  }
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) out[i][j] = m[i][j + 4];
+  return 0;
+}
+
 void render_mat_from_float(double out[4][4], const float m[4][4])
 {
   for (int i = 0; i < 4; i++)

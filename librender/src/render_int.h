@@ -24,6 +24,8 @@ char *render_strdup(const char *s);
 void render_mat_identity(double m[4][4]);
 void render_mat_mul(double out[4][4], const double a[4][4], const double b[4][4]);
 void render_mat_from_float(double out[4][4], const float m[4][4]);
+/* out = a^-1: 0, or -1 when a is singular (the one 4x4 inverse of librender). */
+int render_mat_invert(const double a[4][4], double out[4][4]);
 /* p' = p m, homogeneous: returns w */
 double render_mat_xform(const double m[4][4], const double p[3], double out[3]);
 

@@ -93,35 +93,6 @@ static void ptrmap_free(ptrmap *m)
   memset(m, 0, sizeof *m);
 }
 
-static int invert(const double a[4][4], double out[4][4])
-{
-  double m[4][8];
-  for (int i = 0; i < 4; i++)
-    for (int j = 0; j < 8; j++) m[i][j] = j < 4 ? a[i][j] : (j - 4 == i);
-  for (int c = 0; c < 4; c++) {
-    int piv = c;
-    for (int r = c + 1; r < 4; r++)
-      if (fabs(m[r][c]) > fabs(m[piv][c])) piv = r;
-    if (fabs(m[piv][c]) < 1e-300) return -1;
-    if (piv != c)
-      for (int j = 0; j < 8; j++) {
-        double t = m[c][j];
-        m[c][j] = m[piv][j];
-        m[piv][j] = t;
-      }
-    double d = m[c][c];
-    for (int j = 0; j < 8; j++) m[c][j] /= d;
-    for (int r = 0; r < 4; r++)
-      if (r != c) {
-        double f = m[r][c];
-        for (int j = 0; j < 8; j++) m[r][j] -= f * m[c][j];
-      }
-  }
-  for (int i = 0; i < 4; i++)
-    for (int j = 0; j < 4; j++) out[i][j] = m[i][j + 4];
-  return 0;
-}
-
 static void mat_from_rt(const RtFloat *f, double m[4][4])
 {
   for (int i = 0; i < 16; i++) m[i / 4][i % 4] = f[i];
@@ -343,7 +314,7 @@ static void set_params(const render_options *opt, slvm_instance *inst, const ri_
            info.type == SLVM_T_NORMAL) && nv % 3 == 0) {
         double M[4][4], Mi[4][4];
         memcpy(M, to_cam, sizeof M);
-        if (info.type == SLVM_T_NORMAL && invert(M, Mi) == 0)
+        if (info.type == SLVM_T_NORMAL && render_mat_invert(M, Mi) == 0)
           for (int a = 0; a < 4; a++)
             for (int b2 = 0; b2 < 4; b2++) M[a][b2] = Mi[b2][a];
         for (int k = 0; k + 2 < nv; k += 3) {
@@ -559,7 +530,7 @@ static int to_camera(const render_material *m, const render_shade_grid *g, const
       ndc[0][0] = 1.0 / cam->xres, ndc[1][1] = 1.0 / cam->yres;
       render_mat_mul(c2x, cam->cam_to_raster, ndc);
     }
-    return invert(c2x, out);
+    return render_mat_invert(c2x, out);
   } else {
     /* CoordinateSystem / ScopedCoordinateSystem names through the front end */
     RtFloat f[16];
@@ -673,7 +644,7 @@ static int host_space(void *user, const char *from, const char *to, float out[16
   const render_shade_thread *t = sl->t;
   double a[4][4], b[4][4], bi[4][4], r[4][4];
   if (!t->m || to_camera(t->m, t->g, sl->si, from, a) || to_camera(t->m, t->g, sl->si, to, b) ||
-      invert(b, bi))
+      render_mat_invert(b, bi))
     return -1;
   render_mat_mul(r, a, bi);
   for (int i = 0; i < 16; i++) out[i] = (float)r[i / 4][i % 4];

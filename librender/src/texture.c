@@ -105,7 +105,7 @@ void render_textures_searchpath(render_textures *t, const char *path)
 void render_textures_camera(render_textures *t, const double world_to_camera[4][4])
 {
   double inv[4][4];
-  if (render_tsys_invert(world_to_camera, inv)) {
+  if (render_mat_invert(world_to_camera, inv)) {
     render_msg(&t->msg, RENDER_ERROR, "the camera's world-to-camera matrix is singular: "
                                       "shadow lookups use world = camera space");
     render_mat_identity(inv);

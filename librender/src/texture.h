@@ -99,8 +99,6 @@ int render_tsys_make(int kind, const char *const *in, const char *out,
 /* Writes a shadow map from depths (shadowmap.h). */
 int render_tsys_write_shadow(const char *out, int w, int h, const float *z, const float NP[16],
                              const float Nl[16], char *err, size_t errlen);
-/* m^-1 (row vectors), 0; -1 when m is singular. */
-int render_tsys_invert(const double m[4][4], double out[4][4]);
 
 #ifdef __cplusplus
 }

@@ -370,17 +370,4 @@ int render_tsys_write_shadow(const char *out, int w, int h, const float *z, cons
   return -1;
 }
 
-int render_tsys_invert(const double m[4][4], double out[4][4])
-{
-  Imath::M44d a(m), r;
-  try {
-    r = a.inverse(true);  // throws on a singular matrix
-  } catch (...) {
-    return -1;
-  }
-  for (int i = 0; i < 4; i++)
-    for (int j = 0; j < 4; j++) out[i][j] = r[i][j];
-  return 0;
-}
-
 }  // extern "C"
