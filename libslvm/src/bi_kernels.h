@@ -37,9 +37,8 @@ uint32_t slvm_hash32(uint32_t a, uint32_t b);
 /* Uniform in [0, 1) from a hash: 24 high bits. */
 float slvm_hash_unit(uint32_t h);
 
-/* random(): a fresh stream number per call, then a uniform [0, 1) value
-   for each (stream, point, component). */
-uint32_t slvm_random_stream(void);
+/* random(): a uniform [0, 1) value for each (stream, point, component); the
+   stream comes from the grid and the call count of the run (bi_noise.c). */
 float slvm_random_at(uint32_t stream, uint32_t point, uint32_t comp);
 
 /* ---- math (bi_math.c) ---- */

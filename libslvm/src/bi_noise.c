@@ -533,20 +533,6 @@ static uint32_t run_stream(const slvm_exec *ex, uint32_t grid)
     return slvm_hash32(grid, r->k++);
 }
 
-/* Kept for bi_kernels.h's declaration: a process-wide counter, no longer
-   what random() uses (its numbers depended on the order threads ran). */
-static pthread_mutex_t random_lock = PTHREAD_MUTEX_INITIALIZER;
-static uint32_t random_stream;
-
-uint32_t slvm_random_stream(void)
-{
-    uint32_t s;
-    pthread_mutex_lock(&random_lock);
-    s = random_stream++;
-    pthread_mutex_unlock(&random_lock);
-    return s;
-}
-
 float slvm_random_at(uint32_t stream, uint32_t point, uint32_t comp)
 {
     return slvm_hash_unit(slvm_hash32(slvm_hash32(stream, 0x72616E64u + comp), point));
